@@ -1,0 +1,12 @@
+"""Elastica engine: pure numpy / scipy / nlopt, never FreeCAD.
+
+Public names (kept stable; other parts of the product and outside checks use them):
+
+* continuous (Brander, Gravesen & Nørbjerg 2017): ``Elastica``, ``initial_guess``, ``fit``
+* discrete (Graiff Zurita & Kajiwara): ``DiscreteElastica``, ``fit_discrete``
+* piecewise (Brander et al. §5): ``fit_piecewise``
+* design between end conditions (Bruckstein, Holt & Netravali 2001): ``design``
+* ``ElasticaError`` for every bad input.
+"""
+
+from .errors import ElasticaError  # noqa: F401
