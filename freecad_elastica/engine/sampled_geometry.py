@@ -1,0 +1,229 @@
+"""Arc length, unit tangents, tangent angle and curvature of an ordered planar sample.
+
+Brander et al. §4 need, for an arbitrary sampled curve x(t), the arc length
+s(t), the tangent t = dx/ds and the curvature κ = dθ/ds.  Real samples are
+neither arc-length parameterized nor uniform, and may be noisy, so naive
+finite differences (which assume equal steps and amplify noise by 1/h²) are
+not used.
+
+Method (local weighted polynomial regression in arc length):
+
+* The parameter is the chord length c of the polyline (any monotone
+  parameter would do; chord length makes the local fits well scaled).
+* Around each sample i, x(c) and y(c) are fitted by a polynomial of degree
+  ``DEGREE`` = 3 in (c − c_i) over the 2m + 1 nearest samples by index
+  (shifted inwards at the ends), with tricube weights in |c − c_i|.  The
+  fit gives x, x', x'' at c_i, hence the unit tangent x'/|x'|, the curvature
+  κ = (x'y'' − y'x'')/|x'|³ and the speed |x'(c)|.  Because the fit is in c,
+  nonuniform spacing costs nothing: on clean samples the tangent error is
+  O(W³) and the curvature error O(W²) for a window of width W (symmetric
+  interior windows cancel one further order); the test suite measures it.
+* Arc length is the integral of the fitted speed, ∫|x'(c)| dc, by Simpson's
+  rule on every interval (speed at both ends and at the midpoint).  This is
+  O(h⁴) on clean data, where the chord length is only O(h²), and it is not
+  inflated by noise: noise of size σ lengthens each chord by ≈ σ²/h, which
+  the fitted (smooth) speed does not see.
+* The half-width m is chosen from the data.  The noise σ normal to the
+  curve is estimated from the leave-one-out residuals of an unweighted
+  7-point cubic fit (median absolute deviation, so a few outliers do not
+  count).  Then the smallest m on a geometric ladder is taken whose
+  predicted curvature noise, σ · ‖row of the smoother giving x''‖ / |x'|²,
+  is at most ``KAPPA_NOISE_RATIO`` of the curvature scale
+  max(1/L, rms κ).  On clean data this gives m = 3 (7 samples).
+
+The estimates feed linear least-squares problems (3.2), (3.5) in which
+zero-mean noise in κ and θ does not bias the result; the smoothing only has
+to keep that noise moderate, so it is deliberately light.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from .errors import ElasticaError
+from .inputs import chord_arclength, trapezoid_weights
+
+#: degree of the local polynomials
+DEGREE = 3
+#: smallest half-window (samples on each side)
+MIN_HALF = 3
+#: allowed curvature noise, as a fraction of the curvature scale
+KAPPA_NOISE_RATIO = 0.1
+#: growth factor of the half-window ladder
+LADDER_GROWTH = 1.4
+
+
+@dataclasses.dataclass
+class SampledGeometry:
+    """Differential geometry estimated from an ordered sample (see module doc)."""
+
+    raw: np.ndarray        # the input samples, (n, 2)
+    points: np.ndarray     # the locally fitted positions, (n, 2)
+    s: np.ndarray          # arc length of the fitted curve, s[0] = 0
+    weights: np.ndarray    # trapezoid weights in s: Σ w f ≈ ∫ f ds
+    tangent: np.ndarray    # unit tangents, (n, 2)
+    theta: np.ndarray      # continuous (unwrapped) tangent angle
+    curvature: np.ndarray  # signed curvature dθ/ds
+    noise: float           # estimated noise of the positions normal to the curve
+    half_window: int       # m chosen
+
+    @property
+    def length(self):
+        return float(self.s[-1])
+
+    def reversed(self):
+        """The same curve traversed backwards (tangent and curvature change sign)."""
+        return SampledGeometry(
+            raw=self.raw[::-1].copy(), points=self.points[::-1].copy(),
+            s=self.length - self.s[::-1], weights=self.weights[::-1].copy(),
+            tangent=-self.tangent[::-1], theta=self.theta[::-1] + np.pi,
+            curvature=-self.curvature[::-1], noise=self.noise,
+            half_window=self.half_window)
+
+    def transformed(self, centre, scale):
+        """The geometry of (x − centre) / scale: lengths scale, curvature inversely."""
+        return dataclasses.replace(
+            self, raw=(self.raw - centre) / scale, points=(self.points - centre) / scale,
+            s=self.s / scale, weights=self.weights / scale,
+            curvature=self.curvature * scale, noise=self.noise / scale)
+
+
+def _windows(n, m):
+    """Index windows (n, w) of 2m + 1 samples, shifted inwards at the ends."""
+    w = min(2 * m + 1, n)
+    starts = np.clip(np.arange(n) - m, 0, n - w)
+    return starts[:, None] + np.arange(w)[None, :]
+
+
+def _spd_solve(A, B):
+    """Solve the batch of small SPD systems A X = B by elimination vectorized over the batch.
+
+    (numpy's batched LU is slow for thousands of 4×4 systems; no pivoting is
+    needed for the positive definite normal matrices of the local fits.)
+    """
+    A = A.copy()
+    X = B.astype(float, copy=True)
+    p = A.shape[1]
+    for i in range(p):
+        piv = A[:, i, i]
+        for r in range(i + 1, p):
+            f = (A[:, r, i] / piv)[:, None]
+            A[:, r, i:] -= f * A[:, i, i:]
+            X[:, r] -= f * X[:, i]
+    for i in range(p - 1, -1, -1):
+        X[:, i] -= np.einsum("nj,njk->nk", A[:, i, i + 1:], X[:, i + 1:])
+        X[:, i] /= A[:, i, i][:, None]
+    return X
+
+
+def _local_fit(c, xy, m, weighted=True):
+    """Local polynomial fits around every sample.
+
+    Returns (coef, h, smoother): ``coef`` (n, p+1, 2) are the polynomial
+    coefficients in z = (c − c_i)/h_i, ``h`` the window scales and
+    ``smoother`` (n, p+1, w) the linear map from window data to ``coef``.
+    """
+    n = len(c)
+    idx = _windows(n, m)
+    w = idx.shape[1]
+    p = min(DEGREE, w - 1)
+    d = c[idx] - c[:, None]
+    h = np.max(np.abs(d), axis=1)
+    z = d / h[:, None]
+    V = np.cumprod(np.concatenate([np.ones_like(z)[..., None],
+                                   np.repeat(z[..., None], p, axis=2)], axis=2), axis=2)
+    if weighted:
+        # tricube, widened so the farthest sample still counts
+        wt = (1.0 - (np.abs(z) / 1.2) ** 3) ** 3
+    else:
+        wt = np.ones_like(z)
+    VW = V * wt[..., None]
+    VWt = np.transpose(VW, (0, 2, 1))
+    smoother = _spd_solve(VWt @ V, VWt)
+    coef = smoother @ xy[idx]
+    return coef, h, smoother, idx
+
+
+def _derivatives(coef, h, zeta=0.0):
+    """First and second derivative (n, 2) in c at offset ``zeta`` (units of h, per row)."""
+    p = coef.shape[1] - 1
+    z = np.broadcast_to(np.asarray(zeta, dtype=float), h.shape)[:, None]
+    j = np.arange(1, p + 1)
+    d1 = np.sum((j * z ** (j - 1))[..., None] * coef[:, 1:], axis=1) / h[:, None]
+    j2 = np.arange(2, p + 1)
+    d2 = np.sum((j2 * (j2 - 1) * z ** (j2 - 2))[..., None] * coef[:, 2:], axis=1) / h[:, None] ** 2
+    return d1, d2
+
+
+def estimate_noise(c, xy):
+    """Noise std of the positions normal to the curve (robust, leave-one-out)."""
+    n = len(c)
+    if n < 2 * MIN_HALF + 2:
+        return 0.0
+    coef, h, smoother, idx = _local_fit(c, xy, MIN_HALF, weighted=False)
+    centre = np.argmax(idx == np.arange(n)[:, None], axis=1)
+    hat = smoother[np.arange(n), 0, centre]        # H_ii: weight of x_i in its own fit
+    d1, _ = _derivatives(coef, h)
+    normal = np.stack([-d1[:, 1], d1[:, 0]], axis=1)
+    normal /= np.maximum(np.hypot(*normal.T), 1e-300)[:, None]
+    resid = np.einsum("nk,nk->n", xy - coef[:, 0, :], normal)
+    # an LS projection leaves residuals of variance σ²(1 − H_ii)
+    loo = resid / np.sqrt(np.maximum(1.0 - hat, 1e-3))
+    return float(1.4826 * np.median(np.abs(loo)))
+
+
+def _ladder(n):
+    top = max(MIN_HALF, (n - 1) // 4)
+    out, m = [], float(MIN_HALF)
+    while int(round(m)) < top:
+        if not out or int(round(m)) > out[-1]:
+            out.append(int(round(m)))
+        m *= LADDER_GROWTH
+    out.append(top)
+    return out
+
+
+def estimate_geometry(points, *, half_window=None):
+    """Estimate arc length, tangents and curvature of the ordered sample ``points``.
+
+    ``points`` must already be clean (see ``inputs.clean_points``).  With
+    ``half_window`` given, that m is used instead of the data-driven choice.
+    """
+    xy = np.asarray(points, dtype=float)
+    n = len(xy)
+    if n < 3:
+        raise ElasticaError("at least 3 points are needed to estimate curvature; got %d" % n)
+    c = chord_arclength(xy)
+    if not c[-1] > 0:
+        raise ElasticaError("the curve has zero length")
+    noise = estimate_noise(c, xy)
+    ladder = [int(half_window)] if half_window is not None else _ladder(n)
+    for m in ladder:
+        coef, h, smoother, idx = _local_fit(c, xy, m)
+        d1, d2 = _derivatives(coef, h)
+        speed = np.hypot(*d1.T)
+        if not np.all(speed > 0):
+            raise ElasticaError("the curve has a cusp or a repeated point: its tangent is undefined")
+        kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / speed ** 3
+        if half_window is not None or noise == 0.0:
+            break
+        # predicted noise of κ: σ · |row of x''| / speed²
+        gain = 2.0 * np.sqrt(np.sum(smoother[:, 2, :] ** 2, axis=1)) / h ** 2 if coef.shape[1] > 2 \
+            else np.zeros(n)
+        kappa_noise = float(np.median(noise * gain / speed ** 2))
+        rms = float(np.sqrt(np.mean(kappa ** 2)))
+        scale = max(1.0 / c[-1], np.sqrt(max(rms ** 2 - kappa_noise ** 2, 0.0)))
+        if kappa_noise <= KAPPA_NOISE_RATIO * scale:
+            break
+    # Simpson on each interval: speed at both ends and at the midpoint (mean of the two fits)
+    dc = np.diff(c)
+    fwd, _ = _derivatives(coef[:-1], h[:-1], zeta=0.5 * dc / h[:-1])
+    bwd, _ = _derivatives(coef[1:], h[1:], zeta=-0.5 * dc / h[1:])
+    vmid = 0.5 * (np.hypot(*fwd.T) + np.hypot(*bwd.T))
+    ds = dc / 6.0 * (speed[:-1] + 4.0 * vmid + speed[1:])
+    s = np.concatenate([[0.0], np.cumsum(ds)])
+    tangent = d1 / speed[:, None]
+    theta = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
+    return SampledGeometry(raw=xy, points=coef[:, 0, :].copy(), s=s,
+                           weights=trapezoid_weights(s), tangent=tangent, theta=theta,
+                           curvature=kappa, noise=noise, half_window=int(m))
