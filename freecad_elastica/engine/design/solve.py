@@ -1,0 +1,199 @@
+"""Which system, which starts, in which order: the solving strategy per kind.
+
+Every kind is solved by damped Newton (:mod:`.newton`) on the paper's
+optimality system from the paper's initial guess.  When that fails, a
+sequence of fall-backs is tried, each one a start for the same system:
+
+* turn-limited kinds (§4, §5): continuation in m — solve for m = 1, then
+  raise m geometrically towards the asked m, each solve starting from the
+  last (the paper says a good start "was especially critical" when the
+  penalty nears a barrier, §7);
+* minimum-variation kinds (§6): the classical (or similarity) design with
+  the same ends, whose angles are a smooth start (the paper had to tailor
+  starts by hand here, §6.1.1).
+
+The first start that converges with an admissible answer wins.
+"""
+
+import math
+
+import numpy as np
+
+from .euclidean import EuclideanSystem
+from .initial_guess import clc_angles, min_variation_angles, shortest_clc
+from .min_variation import MinVariationSystem, SimilarityMinVariationSystem
+from .newton import newton
+from .similarity import SimilaritySystem
+
+#: Newton's target for max |residual|; results are accepted up to ACCEPT_TOL
+NEWTON_TOL = 1e-11
+ACCEPT_TOL = 1e-9
+
+
+def _m_ladder(m):
+    """1 = m₀ < m₁ < … < m, growing by about 1.6 a rung."""
+    rungs, r = [], 1.0
+    while r < m:
+        rungs.append(int(round(r)))
+        r *= 1.6
+    rungs.append(m)
+    return sorted(set(rungs))
+
+
+class Attempt:
+    def __init__(self, system, x, outcome, label):
+        self.system, self.x, self.outcome, self.label = system, x, outcome, label
+
+    @property
+    def ok(self):
+        o = self.outcome
+        return (o.converged and o.residual_norm <= ACCEPT_TOL
+                and self.system.admissible(self.x) is None)
+
+    def describe(self):
+        o = self.outcome
+        why = self.system.admissible(o.x) if o.converged else None
+        return "%s: %s%s" % (self.label, o.message, "; " + why if why else "")
+
+
+def _run(system, psi, l, label):
+    lam = system.multiplier_guess(psi, l)
+    x0 = system.pack(psi, lam, l)
+    out = newton(system, x0, tol=NEWTON_TOL, n_angles=system.N - 1)
+    return Attempt(system, out.x, out, label)
+
+
+def _first_ok(attempts_iter):
+    tried = []
+    for att in attempts_iter:
+        tried.append(att)
+        if att.ok:
+            return att, tried
+    return None, tried
+
+
+def _guess_radius(L, p):
+    """Radius of the CLC start when the kind has no curvature limit: L/6 (K L = 6, as in Figs. 14, 16)."""
+    if L > 0:
+        return L / 6.0
+    return math.sqrt(p["alpha"] / p["beta"]) if p["beta"] > 0 else 1.0
+
+
+# -- the Euclidean kinds -------------------------------------------------------
+
+def _euclidean_system(p, K, m):
+    return EuclideanSystem(p["N"], p["psi0"], p["psiN"], p["L"], p["alpha"], p["beta"], K, m)
+
+
+def _classical_attempts(p):
+    N, L = p["N"], p["L"]
+    system = _euclidean_system(p, 1.0, 1)
+    base = _guess_radius(L, p)
+    for f in (1.0, 0.5, 2.0, 0.25):
+        path = shortest_clc(p["psi0"], p["psiN"], L, base * f)
+        psi, l0 = clc_angles(path, N)
+        yield _run(system, psi, l0, "classical, CLC start R = %.3g" % (base * f))
+
+
+def _turn_limited_attempts(p):
+    N, L, K, m = p["N"], p["L"], p["K"], p["m"]
+    system = _euclidean_system(p, K, m)
+    path = shortest_clc(p["psi0"], p["psiN"], L, 1.0 / K)
+    psi, l0 = clc_angles(path, N)
+    yield _run(system, psi, l0, "CLC (%s) start, m = %d" % (path.word, m))
+    yield from _ladder(p, path, lambda mm: _euclidean_system(p, K, mm), psi, l0)
+
+
+def _ladder(p, path, make, psi, l0):
+    """Continuation in m from m = 1, starting at the CLC guess."""
+    x = None
+    for mm in _m_ladder(p["m"]):
+        system = make(mm)
+        if x is None:
+            att = _run(system, psi, l0, "continuation in m, rung m = %d" % mm)
+        else:
+            out = newton(system, x, tol=NEWTON_TOL, n_angles=p["N"] - 1)
+            att = Attempt(system, out.x, out, "continuation in m, rung m = %d" % mm)
+        if not att.ok:
+            yield att
+            return
+        x = att.x
+    yield att
+
+
+def _min_variation_attempts(p):
+    N, L = p["N"], p["L"]
+    system = MinVariationSystem(N, p["psi0"], p["psiN"], L, p["alpha"], p["beta"], p["turns"])
+    R = _guess_radius(L, p)
+    psi, l0 = min_variation_angles(p["psi0"], p["psiN"], L, N, R)
+    yield _run(system, psi, l0, "§6.1.1 start")
+    path = shortest_clc(p["psi0"], p["psiN"], L, R)
+    psi, l0 = clc_angles(path, N)
+    yield _run(system, psi, l0, "CLC start")
+    cl = dict(p, beta=100.0 * p["alpha"] / L ** 2 if L > 0 else p["beta"])
+    base, _ = _first_ok(_classical_attempts(cl))
+    if base is not None:
+        psi, _, l = base.system.unpack(base.x)
+        yield _run(system, psi, l, "classical design as start")
+
+
+# -- the similarity kinds ------------------------------------------------------
+
+def _similarity_attempts(p):
+    N = p["N"]
+    system = SimilaritySystem(N, p["psi0"], p["psiN"], p["alpha"], p["beta"], 1.0, 1)
+    for f in (1.0, 0.5, 2.0, 0.25):
+        # §5.1: the reach is unknown; guess L ≈ N
+        path = shortest_clc(p["psi0"], p["psiN"], float(N), f * N / 6.0)
+        psi, _ = clc_angles(path, N)
+        yield _run(system, psi, 1.0, "CLC start with L = N, R = %.3g" % (f * N / 6.0))
+
+
+def _similarity_turn_limited_attempts(p):
+    N, K, m = p["N"], p["K"], p["m"]
+    make = lambda mm: SimilaritySystem(N, p["psi0"], p["psiN"], p["alpha"], p["beta"], K, mm)
+    path = shortest_clc(p["psi0"], p["psiN"], float(N), 1.0 / K)
+    psi, _ = clc_angles(path, N)
+    yield _run(make(m), psi, 1.0, "CLC (%s) start with L = N, m = %d" % (path.word, m))
+    yield from _ladder(p, path, make, psi, 1.0)
+
+
+def _similarity_min_variation_attempts(p):
+    N = p["N"]
+    system = SimilarityMinVariationSystem(N, p["psi0"], p["psiN"], p["alpha"], p["beta"],
+                                          p["turns"])
+    psi, _ = min_variation_angles(p["psi0"], p["psiN"], float(N), N, N / 6.0)
+    yield _run(system, psi, 1.0, "§6.1.1 start with L = N")
+    path = shortest_clc(p["psi0"], p["psiN"], float(N), N / 6.0)
+    psi, _ = clc_angles(path, N)
+    yield _run(system, psi, 1.0, "CLC start with L = N")
+    base, _ = _first_ok(_similarity_attempts(dict(p, beta=0.0, alpha=1.0)))
+    if base is not None:
+        psi, _, _ = base.system.unpack(base.x)
+        yield _run(system, psi, 1.0, "similarity design as start")
+
+
+STRATEGIES = {
+    "classical": _classical_attempts,
+    "similarity": _similarity_attempts,
+    "turn_limited": _turn_limited_attempts,
+    "similarity_turn_limited": _similarity_turn_limited_attempts,
+    "min_variation": _min_variation_attempts,
+    "similarity_min_variation": _similarity_min_variation_attempts,
+}
+
+
+def solve(kind, p):
+    """Try the kind's starts in order; return (best Attempt, message).
+
+    The returned attempt is the first acceptable one, or else the one with the
+    smallest residual (so that the caller can report it with converged = False).
+    """
+    best, tried = _first_ok(STRATEGIES[kind](p))
+    if best is not None:
+        return best, "%s (%s)" % (best.outcome.message, best.label)
+    finite = [a for a in tried if np.isfinite(a.outcome.residual_norm)]
+    if not finite:
+        return None, "; ".join(a.describe() for a in tried)
+    worst = min(finite, key=lambda a: a.outcome.residual_norm)
+    return worst, "no solution found: " + "; ".join(a.describe() for a in tried)
