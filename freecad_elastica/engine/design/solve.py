@@ -12,7 +12,11 @@ sequence of fall-backs is tried, each one a start for the same system:
   the same ends, whose angles are a smooth start (the paper had to tailor
   starts by hand here, §6.1.1).
 
-The first start that converges with an admissible answer wins.
+Every primary start is run and the admissible solution of least energy
+wins: Newton finds stationary points, and from a poor start (the §6.1.1
+start for Ψ_N = −135° in Fig. 23, say) it converges to a wiggly one of twice
+the energy.  The fall-backs (marked by ``FALLBACK`` in a strategy) run only
+when no primary start succeeded.
 """
 
 import math
@@ -28,6 +32,8 @@ from .similarity import SimilaritySystem
 #: Newton's target for max |residual|; results are accepted up to ACCEPT_TOL
 NEWTON_TOL = 1e-11
 ACCEPT_TOL = 1e-9
+#: yielded by a strategy between its primary starts and its fall-backs
+FALLBACK = "fallback"
 
 
 def _m_ladder(m):
@@ -63,13 +69,19 @@ def _run(system, psi, l, label):
     return Attempt(system, out.x, out, label)
 
 
-def _first_ok(attempts_iter):
+def _best(attempts_iter):
+    """(least-energy acceptable attempt or None, every attempt made)."""
     tried = []
     for att in attempts_iter:
+        if att is FALLBACK:
+            if any(a.ok for a in tried):
+                break
+            continue
         tried.append(att)
-        if att.ok:
-            return att, tried
-    return None, tried
+    good = [a for a in tried if a.ok]
+    if not good:
+        return None, tried
+    return min(good, key=lambda a: a.system.energy(a.x)), tried
 
 
 def _guess_radius(L, p):
@@ -101,6 +113,7 @@ def _turn_limited_attempts(p):
     path = shortest_clc(p["psi0"], p["psiN"], L, 1.0 / K)
     psi, l0 = clc_angles(path, N)
     yield _run(system, psi, l0, "CLC (%s) start, m = %d" % (path.word, m))
+    yield FALLBACK
     yield from _ladder(p, path, lambda mm: _euclidean_system(p, K, mm), psi, l0)
 
 
@@ -131,7 +144,7 @@ def _min_variation_attempts(p):
     psi, l0 = clc_angles(path, N)
     yield _run(system, psi, l0, "CLC start")
     cl = dict(p, beta=100.0 * p["alpha"] / L ** 2 if L > 0 else p["beta"])
-    base, _ = _first_ok(_classical_attempts(cl))
+    base, _ = _best(_classical_attempts(cl))
     if base is not None:
         psi, _, l = base.system.unpack(base.x)
         yield _run(system, psi, l, "classical design as start")
@@ -155,6 +168,7 @@ def _similarity_turn_limited_attempts(p):
     path = shortest_clc(p["psi0"], p["psiN"], float(N), 1.0 / K)
     psi, _ = clc_angles(path, N)
     yield _run(make(m), psi, 1.0, "CLC (%s) start with L = N, m = %d" % (path.word, m))
+    yield FALLBACK
     yield from _ladder(p, path, make, psi, 1.0)
 
 
@@ -167,7 +181,7 @@ def _similarity_min_variation_attempts(p):
     path = shortest_clc(p["psi0"], p["psiN"], float(N), N / 6.0)
     psi, _ = clc_angles(path, N)
     yield _run(system, psi, 1.0, "CLC start with L = N")
-    base, _ = _first_ok(_similarity_attempts(dict(p, beta=0.0, alpha=1.0)))
+    base, _ = _best(_similarity_attempts(dict(p, beta=0.0, alpha=1.0)))
     if base is not None:
         psi, _, _ = base.system.unpack(base.x)
         yield _run(system, psi, 1.0, "similarity design as start")
@@ -184,12 +198,12 @@ STRATEGIES = {
 
 
 def solve(kind, p):
-    """Try the kind's starts in order; return (best Attempt, message).
+    """Run the kind's starts; return (best Attempt, message).
 
-    The returned attempt is the first acceptable one, or else the one with the
-    smallest residual (so that the caller can report it with converged = False).
+    The returned attempt is the acceptable one of least energy, or else the
+    one with the smallest residual (so that the caller can report it with converged = False).
     """
-    best, tried = _first_ok(STRATEGIES[kind](p))
+    best, tried = _best(STRATEGIES[kind](p))
     if best is not None:
         return best, "%s (%s)" % (best.outcome.message, best.label)
     finite = [a for a in tried if np.isfinite(a.outcome.residual_norm)]
