@@ -33,8 +33,12 @@ def _eval(system, x):
     return r if _finite(r) else None
 
 
-def newton(system, x0, tol=1e-11, max_iter=80, n_angles=None):
+def newton(system, x0, tol=1e-11, max_iter=80, n_angles=None, accept=1e-9):
     """Solve system.residual(x) = 0 from x0; convergence when max |residual| <= tol.
+
+    When no step can decrease the residual any more (round-off floor: the
+    (lK)^{-1} factors of (6) are large for big N), the point counts as
+    converged if max |residual| <= ``accept``.
 
     ``n_angles`` is how many leading entries of x are angles (capped steps).
     """
@@ -68,7 +72,7 @@ def newton(system, x0, tol=1e-11, max_iter=80, n_angles=None):
         if not accepted:
             # at round-off level no step can decrease the norm: accept the state as is
             return NewtonOutcome(x, float(np.max(np.abs(r))), it,
-                                 float(np.max(np.abs(r))) <= tol,
+                                 float(np.max(np.abs(r))) <= max(tol, accept),
                                  "Newton stalled (no step decreases the residual)")
         x, r = xt, rt
         if float(np.max(np.abs(r))) <= tol:

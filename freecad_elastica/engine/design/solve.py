@@ -65,7 +65,7 @@ class Attempt:
 def _run(system, psi, l, label):
     lam = system.multiplier_guess(psi, l)
     x0 = system.pack(psi, lam, l)
-    out = newton(system, x0, tol=NEWTON_TOL, n_angles=system.N - 1)
+    out = newton(system, x0, tol=NEWTON_TOL, accept=ACCEPT_TOL, n_angles=system.N - 1)
     return Attempt(system, out.x, out, label)
 
 
@@ -125,7 +125,7 @@ def _ladder(p, path, make, psi, l0):
         if x is None:
             att = _run(system, psi, l0, "continuation in m, rung m = %d" % mm)
         else:
-            out = newton(system, x, tol=NEWTON_TOL, n_angles=p["N"] - 1)
+            out = newton(system, x, tol=NEWTON_TOL, accept=ACCEPT_TOL, n_angles=p["N"] - 1)
             att = Attempt(system, out.x, out, "continuation in m, rung m = %d" % mm)
         if not att.ok:
             yield att

@@ -1,0 +1,114 @@
+"""With m = 100 the curvature-limited design approaches the analytic circle-line-circle path.
+
+The analytic path is built here from the paper's own geometry of §4.1
+(Fig. 11: interior tangent, centre C₁ = (R sin Ψ₀, −R cos Ψ₀), tangent
+points A, B from tan α = (−bc + e√(b² + c² − e²)) / (b² − e²); Fig. 12:
+exterior tangent between C₁ and C₂ = (L + R sin Ψ_N, −R cos Ψ_N)), not from
+the engine.  Note: the closed-form length printed after Fig. 11 disagrees
+with the printed coordinates of A and B (27.57 vs 20.51 for the Fig. 15
+case); the coordinates are used.
+
+Measured (N: symmetric Hausdorff distance, Fig. 16 case, L = 15, R = 2.5, m = 100):
+16: 0.61, 32: 0.35, 64: 0.22, 128: 0.155, 256: 0.123.  The remainder is the
+finite m: at the optimum the turns stay near 0.975·lK (the penalty is
+traded against length), so the arcs are a little wider than R = 1/K;
+m = 300 halves the distance at N = 256.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from freecad_elastica.engine.design import design
+from freecad_elastica.engine.design.initial_guess import shortest_clc
+
+D = math.radians
+K = 0.4
+R = 1.0 / K
+
+
+def _arc(center, radius, a_from, a_to, n=800):
+    t = np.linspace(a_from, a_to, n)
+    return center + radius * np.column_stack((np.cos(t), np.sin(t)))
+
+
+def fig11_path(p0, pN, L):
+    """RSL with interior tangent (Ψ₀, Ψ_N ≥ 0), from the paper's formulas; (points, length)."""
+    b = L - R * (math.sin(p0) + math.sin(pN))
+    c = R * (math.cos(p0) + math.cos(pN))
+    e = 2 * R
+    al = math.atan((-b * c + e * math.sqrt(b * b + c * c - e * e)) / (b * b - e * e))
+    C1 = np.array([R * math.sin(p0), -R * math.cos(p0)])
+    C2 = np.array([L - R * math.sin(pN), R * math.cos(pN)])
+    A = np.array([R * (math.sin(p0) + math.sin(al)), R * (-math.cos(p0) + math.cos(al))])
+    B = np.array([L - R * (math.sin(pN) + math.sin(al)), R * (math.cos(pN) - math.cos(al))])
+    # polar angles about the centres: P₀ sits at p0 + 90°, A at 90° − α (clockwise arc);
+    # B at −90° − α, the end at pN − 90° (counter-clockwise arc)
+    arc1 = _arc(C1, R, p0 + math.pi / 2, math.pi / 2 - al)
+    arc2 = _arc(C2, R, -math.pi / 2 - al, pN - math.pi / 2)
+    assert np.allclose(arc1[-1], A) and np.allclose(arc2[0], B)
+    length = R * (p0 + pN + 2 * al) + float(np.hypot(*(B - A)))
+    return np.vstack((arc1, np.linspace(A, B, 400), arc2)), length
+
+
+def fig12_path(p0, pN, L):
+    """RSR with exterior tangent (Ψ₀ ≥ 0 ≥ Ψ_N); the paper's length formula."""
+    C1 = np.array([R * math.sin(p0), -R * math.cos(p0)])
+    C2 = np.array([L + R * math.sin(pN), -R * math.cos(pN)])
+    g = math.atan2(*(C2 - C1)[::-1])          # the tangent is parallel to C₁C₂
+    nrm = np.array([-math.sin(g), math.cos(g)])
+    A, B = C1 + R * nrm, C2 + R * nrm
+    arc1 = _arc(C1, R, p0 + math.pi / 2, g + math.pi / 2)
+    arc2 = _arc(C2, R, g + math.pi / 2, pN + math.pi / 2)
+    length = R * (p0 - pN) + math.sqrt(L * L - 2 * R * L * (math.sin(p0) - math.sin(pN))
+                                       + 2 * R * R * (1 - math.cos(p0 - pN)))
+    return np.vstack((arc1, np.linspace(A, B, 400), arc2)), length
+
+
+def _to_polyline(P, Q):
+    """max over P of the distance to the polyline Q."""
+    a, ab = Q[:-1], Q[1:] - Q[:-1]
+    ab2 = np.maximum((ab * ab).sum(1), 1e-300)
+    worst = 0.0
+    for p in P:
+        t = np.clip(((p - a) * ab).sum(1) / ab2, 0.0, 1.0)
+        worst = max(worst, float(np.min(np.hypot(*(a + t[:, None] * ab - p).T))))
+    return worst
+
+
+def hausdorff(P, Q):
+    return max(_to_polyline(P, Q), _to_polyline(Q, P))
+
+
+CASES = {"fig15": (D(90), D(135), 12.0, fig11_path), "fig16": (D(45), D(-90), 15.0, fig12_path)}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_engine_clc_matches_paper_geometry(name):
+    p0, pN, L, build = CASES[name]
+    ref, length = build(p0, pN, L)
+    path = shortest_clc(p0, pN, L, R)
+    assert path.length == pytest.approx(length, rel=1e-12)
+    assert path.length == pytest.approx(np.sum(np.hypot(*np.diff(ref, axis=0).T)), rel=1e-4)
+    assert hausdorff(path.points(600), ref) < 0.03
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_m100_design_approaches_clc_as_N_grows(name):
+    p0, pN, L, build = CASES[name]
+    ref, length = build(p0, pN, L)
+    dist = []
+    for N in (16, 32, 64, 128, 256):
+        r = design((0, 0), p0, (L, 0), pN, N, kind="turn_limited", K=K, m=100, beta=1.0)
+        assert r.converged, r.message
+        dist.append(hausdorff(r.points, ref))
+        # turns respect the limit lK up to the few per cent that m = 100 allows
+        assert np.max(np.abs(r.turns)) <= 1.03 * r.link_length * K
+    assert all(b < a for a, b in zip(dist, dist[1:])), dist
+    assert dist[-1] < 0.07 * R, dist         # 0.15 (Fig. 15), 0.12 (Fig. 16)
+    assert r.length == pytest.approx(length, rel=0.03)
+    # what is left at N = 256 is the finite m: a larger m gets closer
+    r300 = design((0, 0), p0, (L, 0), pN, 256, kind="turn_limited", K=K, m=300, beta=1.0)
+    assert r300.converged, r300.message
+    assert hausdorff(r300.points, ref) < 0.7 * dist[-1]
