@@ -1,0 +1,168 @@
+"""The parametric ``ElasticaFit`` feature (a Part::FeaturePython proxy).
+
+Keep this module's path and the class name ``ElasticaFit``: saved documents
+name them.  All state lives in properties, so a reopened document needs
+nothing from the proxy; the last fit is also kept in memory (``self.fit``) for
+the curvature comb, and rebuilt on the next recompute.
+
+Result conventions: values are in the source's plane coordinates (the
+sketch's own coordinates for a sketch), mm and radians.  ``k`` = -1 marks a
+circular arc (k = inf, ``Kind`` = "arc"); after a failed fit ``Kind`` is
+"failed", ``Status`` holds the reason, the numbers are 0 and the Shape is
+empty — never inf or NaN.
+"""
+
+import FreeCAD as App
+import Part
+
+from . import edges_in, fitting
+
+#: (type, name, group, tooltip) of the inputs
+INPUTS = (
+    ("App::PropertyLinkSub", "Source", "Elastica",
+     "Sketch or shape to fit, with the edges used (none = every edge of a sketch)"),
+    ("App::PropertyEnumeration", "Model", "Elastica",
+     "continuous elastica (Brander et al.) or discrete elastica (Graiff Zurita-Kajiwara)"),
+    ("App::PropertyBool", "FixEndpoints", "Elastica", "The elastica passes through the source's end points"),
+    ("App::PropertyBool", "FixTangents", "Elastica", "The elastica keeps the source's end tangent directions"),
+    ("App::PropertyInteger", "Samples", "Elastica", "Points sampled by arc length along the source"),
+    ("App::PropertyInteger", "Segments", "Elastica", "Discrete model: number of segments (0 = automatic)"),
+    ("App::PropertyInteger", "MaxIterations", "Elastica", "Iteration limit of the optimiser (0 = default)"),
+    ("App::PropertyFloat", "Tolerance", "Elastica",
+     "Largest distance (mm) of the B-spline Shape from the exact elastica"),
+)
+#: (type, name, tooltip) of the read-only results
+RESULTS = (
+    ("App::PropertyString", "Kind", "elastica, line, arc (k stored as -1), discrete, or failed"),
+    ("App::PropertyFloat", "k", "Elliptic modulus k (-1 for a circular arc)"),
+    ("App::PropertyFloat", "s0", "Start of the parameter interval on the basic elastica"),
+    ("App::PropertyFloat", "ell", "Length of the parameter interval"),
+    ("App::PropertyFloat", "S", "Scale factor (mm)"),
+    ("App::PropertyFloat", "phi", "Rotation angle (rad)"),
+    ("App::PropertyFloat", "x0", "Translation x (mm, source plane)"),
+    ("App::PropertyFloat", "y0", "Translation y (mm, source plane)"),
+    ("App::PropertyFloat", "Length", "Arc length of the fitted curve (mm)"),
+    ("App::PropertyFloat", "R1", "Residual R1 of the fit"),
+    ("App::PropertyFloat", "R2", "Residual R2 of the fit"),
+    ("App::PropertyFloat", "R3", "Residual R3 of the fit"),
+    ("App::PropertyFloat", "R4", "Residual R4 of the fit"),
+    ("App::PropertyFloat", "Deviation", "Largest distance (mm) of the Shape from the fitted curve"),
+    ("App::PropertyFloat", "FitDistance", "Largest distance (mm) of the samples from the fitted curve"),
+    ("App::PropertyInteger", "Iterations", "Iterations the optimiser used"),
+    ("App::PropertyBool", "Converged", "The optimiser reported convergence"),
+    ("App::PropertyString", "Status", "ok, or why the last fit failed"),
+)
+#: property name -> fitting option name
+OPTION_OF = {"Model": "model", "FixEndpoints": "fix_endpoints", "FixTangents": "fix_tangents",
+             "Samples": "samples", "Segments": "segments", "MaxIterations": "max_iter",
+             "Tolerance": "tolerance"}
+
+
+def ensure_properties(obj):
+    """Add missing properties only, so older documents gain new ones."""
+    defaults = fitting.DEFAULTS
+    for typ, name, group, tip in INPUTS:
+        if name not in obj.PropertiesList:
+            obj.addProperty(typ, name, group, tip)
+            if name == "Model":
+                obj.Model = list(fitting.MODELS)
+                obj.Model = defaults["model"]
+            elif name in OPTION_OF:
+                setattr(obj, name, defaults[OPTION_OF[name]])
+    for typ, name, tip in RESULTS:
+        if name not in obj.PropertiesList:
+            obj.addProperty(typ, name, "Result", tip)
+        obj.setEditorMode(name, 1)  # read-only in the property editor
+
+
+def options_of(obj, **extra):
+    """The fitting options held by ``obj``'s properties (plus ``extra``)."""
+    given = {opt: getattr(obj, prop) for prop, opt in OPTION_OF.items()}
+    given.update(extra)
+    return fitting.options(**given)
+
+
+def set_options(obj, opts):
+    """Write fitting options onto ``obj``'s input properties."""
+    for prop, opt in OPTION_OF.items():
+        if opt in opts and getattr(obj, prop) != opts[opt]:
+            setattr(obj, prop, opts[opt])
+
+
+def _write_results(obj, values):
+    for _, name, _ in RESULTS:
+        if name in values and getattr(obj, name) != values[name]:
+            setattr(obj, name, values[name])
+
+
+class ElasticaFit:
+    """Proxy: fits the linked source on every recompute."""
+
+    def __init__(self, obj):
+        obj.Proxy = self
+        ensure_properties(obj)
+        self.fit = None
+        self.cache = None
+
+    def onDocumentRestored(self, obj):
+        ensure_properties(obj)
+        self.fit = None
+        self.cache = None
+
+    def inputs_key(self, obj, curve, opts):
+        """What a fit depends on; a cached fit is reused only for equal keys."""
+        return (tuple(map(tuple, curve.points.round(12))), tuple(sorted(opts.items())),
+                tuple(curve.placement.toMatrix().A))
+
+    def execute(self, obj):
+        try:
+            source, subs = self.source(obj)
+            opts = options_of(obj)
+            curve = edges_in.planar_curve(source, subs, opts["samples"])
+            key = self.inputs_key(obj, curve, opts)
+            if self.cache is not None and self.cache[0] == key:
+                fit = self.cache[1]
+            else:
+                fit = fitting.fit_planar(curve, opts)
+        except ValueError as exc:  # FitInputError and the engine's ElasticaError
+            self.fail(obj, str(exc))
+            return
+        self.cache = (key, fit)
+        self.fit = fit
+        shape = fit.bspline.toShape()
+        shape.Placement = fit.placement
+        obj.Shape = shape
+        obj.Placement = fit.placement  # Part::Feature keeps its own placement otherwise
+        values = fit.values()
+        values["Status"] = "ok" + (": " + values["Message"] if values.get("Message") else "")
+        _write_results(obj, values)
+
+    def source(self, obj):
+        link = obj.Source
+        if not link or link[0] is None:
+            raise edges_in.FitInputError("%s has no source: link a sketch or edges" % obj.Label)
+        return link[0], tuple(link[1] or ())
+
+    def fail(self, obj, message):
+        """Record a failed fit: empty shape, zero numbers, the reason in Status."""
+        self.fit = None
+        obj.Shape = Part.Shape()
+        zeros = {name: (0 if typ.endswith("Integer") else False if typ.endswith("Bool") else 0.0)
+                 for typ, name, _ in RESULTS if not typ.endswith("String")}
+        zeros.update(Kind="failed", Status="failed: " + message)
+        _write_results(obj, zeros)
+        App.Console.PrintError("%s: %s\n" % (obj.Label, message))
+
+    # state lives in properties: nothing to serialise (both spellings, 0.20 and 1.0)
+    def __getstate__(self):
+        return None
+
+    def __setstate__(self, state):
+        self.fit = None
+        self.cache = None
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        self.__setstate__(state)

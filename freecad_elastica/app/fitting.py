@@ -1,0 +1,157 @@
+"""Options, the engine call, and the fit's results as plain numbers.
+
+The one place where FreeCAD-side options become engine arguments, so the
+console API, the feature and the task panel cannot drift apart.
+"""
+
+import math
+
+import numpy as np
+
+from .. import engine
+from . import geometry_out
+from .errors import FitInputError
+
+MODELS = ("continuous", "discrete")
+OUTPUTS = ("bspline", "polyline", "both")
+
+#: default option values; every caller starts from these
+DEFAULTS = {
+    "model": "continuous",
+    "samples": 100,
+    "tolerance": 1e-3,
+    "fix_endpoints": False,
+    "fix_tangents": False,
+    "segments": 0,        # discrete model: number of segments N, 0 = the engine's choice
+    "max_iter": 0,        # 0 = the engine's default
+    "output": "bspline",
+    "construction": False,
+}
+
+#: ``k`` stored for a circular arc (k = inf), since float properties never hold inf
+ARC_K = -1.0
+
+
+def options(**given):
+    """Defaults updated by ``given``; FitInputError for unknown keys or bad values."""
+    unknown = sorted(set(given) - set(DEFAULTS))
+    if unknown:
+        raise FitInputError("unknown option(s) %s; known: %s"
+                            % (", ".join(unknown), ", ".join(sorted(DEFAULTS))))
+    opts = dict(DEFAULTS)
+    opts.update(given)
+    if opts["model"] not in MODELS:
+        raise FitInputError("model must be one of %s; got %r" % (MODELS, opts["model"]))
+    if opts["output"] not in OUTPUTS:
+        raise FitInputError("output must be one of %s; got %r" % (OUTPUTS, opts["output"]))
+    tol = float(opts["tolerance"])
+    if not (math.isfinite(tol) and tol > 0):
+        raise FitInputError("tolerance must be a positive length in mm; got %r" % opts["tolerance"])
+    opts["tolerance"] = tol
+    for key in ("samples", "segments", "max_iter"):
+        opts[key] = int(opts[key])
+        if opts[key] < 0:
+            raise FitInputError("%s must not be negative" % key)
+    for key in ("fix_endpoints", "fix_tangents", "construction"):
+        opts[key] = bool(opts[key])
+    return opts
+
+
+def run_engine(points, opts):
+    """Call the engine's fit for ``opts['model']`` on (n, 2) ``points``."""
+    kw = {"fix_endpoints": opts["fix_endpoints"], "fix_tangents": opts["fix_tangents"]}
+    if opts["model"] == "discrete":
+        return engine.fit_discrete(points, opts["segments"] or None, **kw)
+    return engine.fit(points, max_iter=opts["max_iter"] or None, **kw)
+
+
+class PlanarFit:
+    """A fit in the curve's plane: the engine result and its Part geometry.
+
+    ``result`` is the engine's FitResult (plane coordinates, mm),
+    ``bspline`` the B-spline within ``tolerance`` of the fitted curve in plane
+    coordinates (z = 0) and ``deviation`` the distance bound achieved,
+    ``placement`` maps the plane to global coordinates.
+    """
+
+    def __init__(self, curve, result, bspline, deviation, opts):
+        self.sampled = curve
+        self.result = result
+        self.bspline = bspline
+        self.deviation = deviation
+        self.options = opts
+        self.placement = curve.placement
+
+    def local_geometries(self):
+        """Part geometries for the output sketch (plane coordinates)."""
+        out = []
+        if self.options["output"] in ("bspline", "both"):
+            out.append(self.bspline)
+        if self.options["output"] in ("polyline", "both"):
+            out.extend(geometry_out.polyline_segments(polyline_of(self.result)))
+        return out
+
+    def global_curve(self):
+        """The B-spline moved into global coordinates (a copy)."""
+        curve = self.bspline.copy()
+        curve.transform(self.placement.toMatrix())
+        return curve
+
+    @property
+    def curve(self):
+        """The fitted B-spline in global coordinates."""
+        return self.global_curve()
+
+    def __iter__(self):
+        # ``result, curve = fit_edge(edge)`` unpacks the two things asked for most
+        return iter((self.result, self.global_curve()))
+
+    def values(self):
+        """The result as the numbers the ElasticaFit feature stores."""
+        return result_values(self.result, self.deviation)
+
+
+def polyline_of(result):
+    """The fitted polyline: the discrete curve's vertices, or the fit's samples."""
+    return np.asarray(result.points, dtype=float)
+
+
+def fit_planar(curve, opts):
+    """Fit ``curve`` (edges_in.PlanarCurve) with ``opts`` (from :func:`options`)."""
+    result = run_engine(curve.points, opts)
+    bspline, deviation = geometry_out.fitted_bspline(result, opts["tolerance"])
+    return PlanarFit(curve, result, bspline, deviation, opts)
+
+
+def _finite(value, fallback=0.0):
+    value = float(value)
+    return value if math.isfinite(value) else fallback
+
+
+def result_values(result, deviation):
+    """Dict of plain finite numbers: the seven parameters, length, residuals, ...
+
+    Conventions: a circular arc (``k`` = inf) is stored with ``k`` = ARC_K and
+    ``Kind`` = "arc"; a discrete fit stores its rotation in ``phi``, its
+    start vertex in ``x0``, ``y0`` and its total length in ``ell``/``Length``
+    as far as the engine provides them; missing values are 0.
+    """
+    el = result.elastica
+    kind = str(getattr(el, "kind", "elastica"))
+    k = getattr(el, "k", 0.0)
+    k = ARC_K if (k is not None and math.isinf(float(k))) else _finite(k or 0.0)
+    res = getattr(result, "residuals", None) or {}
+    vals = {
+        "Kind": kind, "k": k,
+        "Length": _finite(getattr(el, "length", 0.0)),
+        "Deviation": _finite(deviation),
+        "FitDistance": _finite(getattr(result, "max_distance", 0.0)),
+        "Iterations": int(getattr(result, "iterations", 0) or 0),
+        "Converged": bool(getattr(result, "converged", False)),
+        "Message": str(getattr(result, "message", "")),
+    }
+    for name in ("s0", "ell", "S", "phi", "x0", "y0"):
+        vals[name] = _finite(getattr(el, name, 0.0) or 0.0)
+    for name in ("R1", "R2", "R3", "R4"):
+        vals[name] = _finite(res.get(name, getattr(result, name, 0.0)) or 0.0)
+    return vals

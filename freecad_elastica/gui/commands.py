@@ -1,0 +1,102 @@
+"""The workbench's commands, its toolbars and its menu.
+
+Each command is a small class with its resources as attributes; the lists at
+the end decide where it appears.  New commands (Fit Piecewise Elastica,
+Elastica Between Ends) go into ``PIECEWISE_COMMANDS`` and ``DESIGN_COMMANDS``:
+add the class to ``COMMANDS`` and its name to the list, nothing else changes.
+"""
+
+import FreeCAD as App
+import FreeCADGui as Gui
+
+from . import resources, selection
+
+
+class _FitCommand:
+    """Open the fit task panel for the selected sketch or edges."""
+
+    model = "continuous"
+    icon = "FitElastica"
+    menu = "Fit Elastica"
+    tip = ""
+
+    def GetResources(self):
+        return {"Pixmap": resources.icon(self.icon), "MenuText": self.menu, "ToolTip": self.tip}
+
+    def IsActive(self):
+        return App.ActiveDocument is not None and selection.usable()
+
+    def Activated(self):
+        from . import task_panel
+        found = selection.items()
+        if not selection.usable(found):
+            App.Console.PrintWarning(
+                "%s: select one sketch, or edges of one sketch or planar shape\n" % self.menu)
+            return
+        obj, subs = found[0]
+        Gui.Control.showDialog(task_panel.FitTaskPanel(obj, subs, model=self.model))
+
+
+class FitElastica(_FitCommand):
+    model = "continuous"
+    icon = "FitElastica"
+    menu = "Fit Elastica"
+    tip = ("Fit a continuous Euler elastica to the selected sketch or planar edges "
+           "(B-splines, Béziers, lines, arcs, or a connected chain of them)")
+
+
+class FitDiscreteElastica(_FitCommand):
+    model = "discrete"
+    icon = "FitDiscreteElastica"
+    menu = "Fit Discrete Elastica"
+    tip = ("Fit a discrete elastica (a polyline of equal segments) to the selected "
+           "sketch or planar edges")
+
+
+class ToggleComb:
+    """Show or hide the curvature comb of the selected ElasticaFit features."""
+
+    def GetResources(self):
+        return {"Pixmap": resources.icon("CurvatureComb"), "MenuText": "Curvature Comb",
+                "ToolTip": "Show or hide the curvature comb of the selected elastica fits "
+                           "(and of their source, to compare)"}
+
+    def IsActive(self):
+        return bool(selection.fit_objects())
+
+    def Activated(self):
+        fits = selection.fit_objects()
+        show = not all(getattr(o.ViewObject, "ShowComb", False) for o in fits)
+        for obj in fits:
+            Gui.doCommand("App.getDocument(%r).getObject(%r).ViewObject.ShowComb = %r"
+                          % (obj.Document.Name, obj.Name, show))
+
+
+#: command name -> class, registered once by :func:`register`
+COMMANDS = {
+    "Elastica_FitElastica": FitElastica,
+    "Elastica_FitDiscreteElastica": FitDiscreteElastica,
+    "Elastica_ToggleComb": ToggleComb,
+}
+FIT_COMMANDS = ["Elastica_FitElastica", "Elastica_FitDiscreteElastica"]
+PIECEWISE_COMMANDS = []   # Elastica_FitPiecewise
+DESIGN_COMMANDS = []      # Elastica_BetweenEnds
+DISPLAY_COMMANDS = ["Elastica_ToggleComb"]
+
+TOOLBARS = [("Elastica fit", FIT_COMMANDS + PIECEWISE_COMMANDS),
+            ("Elastica display", DISPLAY_COMMANDS)]
+if DESIGN_COMMANDS:
+    TOOLBARS.insert(1, ("Elastica design", DESIGN_COMMANDS))
+MENU = (FIT_COMMANDS + PIECEWISE_COMMANDS + (["Separator"] + DESIGN_COMMANDS if DESIGN_COMMANDS else [])
+        + ["Separator"] + DISPLAY_COMMANDS)
+
+_registered = False
+
+
+def register():
+    """Add every command to FreeCAD (idempotent)."""
+    global _registered
+    if not _registered:
+        for name, cls in COMMANDS.items():
+            Gui.addCommand(name, cls())
+        _registered = True

@@ -1,0 +1,111 @@
+"""View provider of ``ElasticaFit``: icon, curvature combs, double-click to edit.
+
+Keep the module path and class name: saved documents name them.
+"""
+
+import FreeCAD as App
+import FreeCADGui as Gui
+
+from ..app import comb
+from . import coin_lines, resources
+
+COMB_COLOR = (0.85, 0.4, 0.1)
+SOURCE_COMB_COLOR = (0.45, 0.45, 0.45)
+
+#: (type, name, tooltip, default) of the display properties
+DISPLAY = (
+    ("App::PropertyBool", "ShowComb", "Show the curvature comb of the fitted elastica", False),
+    ("App::PropertyBool", "ShowSourceComb", "Show the source's curvature comb, to compare", False),
+    ("App::PropertyFloat", "CombScale", "Tooth length per unit curvature (mm²); 0 = automatic", 0.0),
+    ("App::PropertyInteger", "CombTeeth", "Number of comb teeth", 64),
+)
+
+
+def ensure_properties(vobj):
+    for typ, name, tip, default in DISPLAY:
+        if name not in vobj.PropertiesList:
+            vobj.addProperty(typ, name, "Curvature comb", tip)
+            setattr(vobj, name, default)
+
+
+class ViewProviderElasticaFit:
+    def __init__(self, vobj):
+        vobj.Proxy = self
+        ensure_properties(vobj)
+
+    def attach(self, vobj):
+        from pivy import coin
+        self.Object = vobj.Object
+        self.comb_root = coin.SoSeparator()
+        vobj.RootNode.addChild(self.comb_root)  # under the object's placement
+
+    def getIcon(self):
+        return resources.icon("ElasticaFit")
+
+    def updateData(self, obj, prop):
+        if prop in ("Shape", "Status"):
+            self.redraw_combs(obj)
+
+    def onChanged(self, vobj, prop):
+        if prop in ("ShowComb", "ShowSourceComb", "CombScale", "CombTeeth", "Visibility"):
+            self.redraw_combs(vobj.Object)
+
+    def redraw_combs(self, obj):
+        root = getattr(self, "comb_root", None)
+        vobj = getattr(obj, "ViewObject", None)
+        if root is None or vobj is None or "ShowComb" not in vobj.PropertiesList:
+            return
+        root.removeAllChildren()
+        if not vobj.Visibility or obj.Shape.isNull():
+            return
+        fit = getattr(obj.Proxy, "fit", None)
+        teeth = max(2, int(vobj.CombTeeth))
+        try:
+            if vobj.ShowComb:
+                c = comb.fit_comb(fit, teeth, vobj.CombScale) if fit else \
+                    comb.shape_comb(obj.Shape, teeth, vobj.CombScale)
+                root.addChild(coin_lines.polylines_node(c.polylines(), COMB_COLOR, 1.2))
+            if vobj.ShowSourceComb and fit is not None:
+                c = comb.edges_comb(fit.sampled.chain, fit.placement, teeth, vobj.CombScale)
+                root.addChild(coin_lines.polylines_node(c.polylines(), SOURCE_COMB_COLOR, 1.0))
+        except (ValueError, ArithmeticError) as exc:  # a comb is display only: never fail the view
+            App.Console.PrintWarning("%s: no curvature comb: %s\n" % (obj.Label, exc))
+
+    def doubleClicked(self, vobj):
+        Gui.ActiveDocument.setEdit(vobj.Object.Name, 0)
+        return True
+
+    def setupContextMenu(self, vobj, menu):
+        action = menu.addAction("Edit elastica fit")
+        action.triggered.connect(lambda: Gui.ActiveDocument.setEdit(vobj.Object.Name, 0))
+
+    def setEdit(self, vobj, mode=0):
+        if mode != 0:
+            return False  # let FreeCAD handle transform and other modes
+        from . import task_panel
+        obj = vobj.Object
+        src = obj.Source
+        if not src or src[0] is None:
+            App.Console.PrintError("%s has no source to fit\n" % obj.Label)
+            return False
+        Gui.Control.showDialog(task_panel.FitTaskPanel(src[0], list(src[1] or ()), feature=obj))
+        return True
+
+    def unsetEdit(self, vobj, mode=0):
+        if mode != 0:
+            return False
+        Gui.Control.closeDialog()
+        return True
+
+    # state lives in properties (both spellings, 0.20 and 1.0)
+    def __getstate__(self):
+        return None
+
+    def __setstate__(self, state):
+        return None
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
