@@ -1,0 +1,64 @@
+"""Test curves for the piecewise fit: a known G1 chain, a Fig. 10-like curve, a closed curve.
+
+* ``three_elastica_chain()`` — three elastica with different k and scale
+  joined with shared points and tangents (G1) but jumps in curvature, so
+  no single elastica covers two of them: a fit must find exactly three
+  pieces and the joins.
+* ``fig10_points()`` — a long wavy open curve with varying curvature and
+  two inflections, like Brander et al.'s Fig. 10 (which prints no formula).
+* ``closed_points()`` — a smooth closed, non-symmetric, non-convex loop.
+
+Lengths are in mm; samples are uniform in the curve's own parameter, not
+in arc length.
+"""
+
+import math
+
+import numpy as np
+
+#: (k, s0, ℓ, S) of the three pieces; φ and (x0, y0) follow from G1 joining
+CHAIN_SHAPES = ((0.7, 0.3, 1.6, 40.0), (1.3, 0.2, 0.9, 60.0), (0.5, -0.5, 1.5, 50.0))
+
+
+def three_elastica_chain(shapes=CHAIN_SHAPES, elastica_class=None):
+    """The list of three Elastica joined G1, the first starting at the origin along +x."""
+    if elastica_class is None:
+        from .elastica import Elastica as elastica_class
+    chain = []
+    end, angle = np.zeros(2), 0.0
+    for k, s0, ell, S in shapes:
+        base = elastica_class(k, s0, ell, S, 0.0, 0.0, 0.0)
+        phi = angle - float(base.tangent_angle(0.0))
+        turned = elastica_class(k, s0, ell, S, phi, 0.0, 0.0)
+        x0, y0 = end - np.asarray(turned.points(np.array([0.0])))[0]
+        piece = elastica_class(k, s0, ell, S, phi, x0, y0)
+        chain.append(piece)
+        end = np.asarray(piece.points(np.array([1.0])))[0]
+        angle = float(piece.tangent_angle(1.0))
+    return chain
+
+
+def chain_points(chain, n_per_piece=200):
+    """Samples of a chain, joins not repeated, uniform in each piece's t."""
+    parts = []
+    for i, piece in enumerate(chain):
+        t = np.linspace(0.0, 1.0, n_per_piece)
+        parts.append(np.asarray(piece.points(t if i == 0 else t[1:])))
+    return np.concatenate(parts)
+
+
+def fig10_points(n=400):
+    """A wavy open curve of length ≈ 330 mm with two inflections (Fig. 10-like)."""
+    u = np.linspace(0.0, 1.0, int(n))
+    x = 200.0 * u + 18.0 * np.sin(2.0 * math.pi * u)
+    y = 45.0 * np.sin(1.7 * math.pi * u) * (1.0 - 0.35 * u) + 12.0 * u ** 2
+    return np.column_stack([x, y])
+
+
+def closed_points(n=400):
+    """A closed loop r(θ) = 50(1 + 0.22 cos 2θ + 0.07 cos 3θ + 0.05 sin θ); last point = first."""
+    th = np.linspace(0.0, 2.0 * math.pi, int(n))
+    r = 50.0 * (1.0 + 0.22 * np.cos(2 * th) + 0.07 * np.cos(3 * th) + 0.05 * np.sin(th))
+    pts = np.column_stack([r * np.cos(th), r * np.sin(th)])
+    pts[-1] = pts[0]
+    return pts

@@ -1,0 +1,119 @@
+"""Blade constraints of hot-blade cutting (Brander et al. §5): no inflection, bend radius, length.
+
+§5 names "no inflection points" and "an upper bound on the curvature" as
+constraints for stable blades; a blade also has a length.  Each is
+optional.  They enter in two ways: as acceptance criteria when the
+segmentation chooses pieces, and as inequality constraints c ≤ 0 of the
+joint fit.  The final report per piece uses exact checks:
+
+* *Inflection inside a piece*: the curvature (2.4) κ = (2k/S)·cn(s) changes
+  sign strictly inside the parameter interval, i.e. for 0 < k < 1 an odd
+  multiple of K(k) lies strictly between s0 and s0 + ℓ (relative margin
+  1e-9 of the interval, so a zero exactly at an end is not inside).  Lines
+  (κ ≡ 0), arcs and k ≥ 1 elastica have none.
+* *Maximum curvature*: max |κ| over the piece, from the ends, the interior
+  extrema of |cn| (where sn = 0) and a dense sample.
+* *Length*: S·|ℓ|.
+"""
+
+import dataclasses
+import math
+from typing import Optional
+
+import numpy as np
+from scipy.special import ellipk
+
+from . import pieces as pc
+
+#: curvature samples per piece used as inequality constraints in the joint fit
+GRID = np.linspace(0.0, 1.0, 17)
+
+
+@dataclasses.dataclass
+class BladeLimits:
+    no_inflection: bool = False
+    max_curvature: Optional[float] = None
+    max_length: Optional[float] = None
+
+    @property
+    def active(self):
+        return bool(self.no_inflection or self.max_curvature is not None
+                    or self.max_length is not None)
+
+    def scaled(self, length):
+        """The same limits for the curve scaled by 1/``length``."""
+        return BladeLimits(
+            no_inflection=self.no_inflection,
+            max_curvature=None if self.max_curvature is None else self.max_curvature * length,
+            max_length=None if self.max_length is None else self.max_length / length)
+
+
+def _interval(piece):
+    s_lo = min(piece.s0, piece.s0 + piece.ell)
+    return s_lo, max(piece.s0, piece.s0 + piece.ell)
+
+
+def has_inflection(piece):
+    """True when the curvature of ``piece`` changes sign strictly inside it."""
+    k = float(piece.k)
+    if not (0.0 < k < 1.0) or not math.isfinite(k):
+        return False
+    lo, hi = _interval(piece)
+    eps = 1e-9 * (hi - lo)
+    K = float(ellipk(k * k))
+    # odd multiples (2j+1)K inside (lo + eps, hi - eps)
+    j = math.floor(((lo + eps) / K - 1.0) / 2.0) + 1
+    return (2 * j + 1) * K < hi - eps
+
+
+def max_abs_curvature(piece):
+    """max |κ(t)| over t ∈ [0, 1]."""
+    k = float(piece.k)
+    t = [np.linspace(0.0, 1.0, 257)]
+    if math.isfinite(k) and k > 0.0 and piece.ell != 0.0:
+        lo, hi = _interval(piece)
+        period = 2.0 * float(ellipk(k * k)) if k < 1.0 else 2.0 * float(ellipk(1.0 / k ** 2)) / k
+        if math.isfinite(period) and period > 0 and (hi - lo) / period < 1e5:
+            s = period * np.arange(math.ceil(lo / period), math.floor(hi / period) + 1)
+            t.append((s - piece.s0) / piece.ell)
+    t = np.clip(np.concatenate(t), 0.0, 1.0)
+    return float(np.max(np.abs(piece.curvature(t))))
+
+
+def check(piece, limits, *, rtol=1e-9):
+    """Per piece: {"no_inflection": ok, "max_curvature": ok, "max_length": ok} for set limits."""
+    out = {}
+    if limits.no_inflection:
+        out["no_inflection"] = not has_inflection(piece)
+    if limits.max_curvature is not None:
+        out["max_curvature"] = max_abs_curvature(piece) <= limits.max_curvature * (1 + rtol)
+    if limits.max_length is not None:
+        out["max_length"] = pc.length_and_grad(piece)[0] <= limits.max_length * (1 + rtol)
+    return out
+
+
+def inequalities(piece, mask, limits, sign):
+    """Blade limits as c ≤ 0 rows (values, (n, 7) Jacobian) for the joint fit.
+
+    ``sign`` is the sign the curvature of the piece keeps (no inflection).
+    Curvature limits are imposed on ``GRID``; the exact checks above decide
+    the report.
+    """
+    values, jac = [], []
+    if limits.no_inflection or limits.max_curvature is not None:
+        kap, g = pc.curvature_and_jac(piece, GRID, mask)
+        if limits.max_curvature is not None:
+            km2 = limits.max_curvature ** 2
+            values.append((kap ** 2 - km2) / km2)
+            jac.append(2.0 * kap[:, None] * g / km2)
+        if limits.no_inflection:
+            ks = limits.max_curvature or 1.0
+            values.append(-sign * kap / ks)
+            jac.append(-sign * g / ks)
+    if limits.max_length is not None:
+        length, g = pc.length_and_grad(piece)
+        values.append(np.array([(length - limits.max_length) / limits.max_length]))
+        jac.append((g / limits.max_length)[None, :])
+    if not values:
+        return np.zeros(0), np.zeros((0, 7))
+    return np.concatenate(values), np.concatenate(jac)

@@ -1,0 +1,188 @@
+"""``fit_piecewise``: the fewest elastica pieces, joined smoothly, within a tolerance (§5, Fig. 10).
+
+Pipeline:
+
+1. Validate; decide open or closed; move and scale the input to unit
+   length (every distance below is relative, tolerances included).
+2. Input tangent angles at every sample (local cubic fits, periodic for a
+   closed curve); a working sample of at most ``WORK_POINTS`` points, even
+   in arc length, for the segmentation search.
+3. Segmentation (``segmentation``): greedy longest acceptable pieces, then
+   merges; §5's plain bisection is run on the same fitter for comparison.
+   Single pieces are fitted by ``engine.fit.fit`` with their ends held at
+   the input's points and (G1, G2) tangent angles, the same angle on both
+   sides of a breakpoint, so the segmentation is already a G1 chain.
+4. Joint fit (``joint_fit``) of the whole chain against (a thinning of)
+   all input points, continuity and held ends as equality constraints,
+   blade limits as inequalities.
+5. Deviation against *all* input points (two-sided).  While it exceeds
+   the tolerance, the worst piece is split in the middle and step 4 is
+   repeated, up to ``max_segments``.
+
+Decisions: G2 needs equal curvature where the single fits know nothing of
+it, so its segmentation margin is smaller (``MARGIN``).  ``hold_ends`` does
+not apply to a closed curve (it has no ends; every join, the seam too,
+gets the same continuity).  ``closed=True`` on input whose end is not at
+its start closes it with a straight return to the first point appended as
+a sample; ``closed=False`` on closed input fits it as an open chain whose
+two ends happen to meet.
+"""
+
+import math
+
+import numpy as np
+
+from ..errors import ElasticaError
+from ..inputs import chord_arclength, clean_points, is_closed
+from . import blade, segmentation
+from .geometry import assign_to_chain, local_frame, polyline_distance
+from .joint_fit import Ends, joint_fit
+from .result import assemble
+
+#: points of the working sample used by the segmentation search
+WORK_POINTS = 360
+#: part of the tolerance a single piece may use in the segmentation
+MARGIN = {"G0": 0.8, "G1": 0.8, "G2": 0.55}
+CONTINUITIES = ("G0", "G1", "G2")
+
+
+def _positive(name, value):
+    if value is None:
+        return None
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ElasticaError("%s must be a positive number; got %r" % (name, value)) from None
+    if not (math.isfinite(v) and v > 0):
+        raise ElasticaError("%s must be a positive finite number; got %r" % (name, value))
+    return v
+
+
+def _lead_fit(pts, *, fix_endpoints, fix_tangents, tangents):
+    from ..fit import fit
+    return fit(pts, fix_endpoints=fix_endpoints, fix_tangents=fix_tangents,
+               tangents=tangents if fix_tangents else None)
+
+
+def _working_indices(s, closed, count):
+    """Indices of about ``count`` samples even in arc length (ends included)."""
+    n = len(s)
+    if n <= count:
+        return np.arange(n)
+    targets = np.linspace(0.0, s[-1], count)
+    idx = np.unique(np.clip(np.searchsorted(s, targets), 0, n - 1))
+    idx[0], idx[-1] = 0, n - 1
+    return np.unique(idx)
+
+
+def _deviations(pieces, pts, closed):
+    """Two-sided deviation per piece against all ``pts``, and the owner of each point."""
+    owner, _, dist = assign_to_chain(pieces, pts, closed)
+    dev = np.zeros(len(pieces))
+    for i, piece in enumerate(pieces):
+        mine = dist[owner == i]
+        back = polyline_distance(piece.points(np.linspace(0.0, 1.0, 513)), pts)
+        dev[i] = max(float(np.max(mine)) if len(mine) else 0.0, float(np.max(back)))
+    return dev, owner, dist
+
+
+def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max_segments=50,
+                  closed=None, hold_ends=True, no_inflection=False, max_curvature=None,
+                  max_length=None, compare_bisection=True, single_fit=None):
+    """Fit a chain of elastica to ``points`` within ``tolerance`` (input units).
+
+    ``continuity``: "G0" shared points, "G1" shared points and tangents,
+    "G2" curvature continuous too.  ``closed``: None detects it.
+    ``hold_ends``: the first and last point and tangent of an open input are
+    held.  Blade limits (each optional, reported per piece):
+    ``no_inflection``, ``max_curvature`` (1 / minimum bend radius),
+    ``max_length``.  ``compare_bisection`` also runs §5's plain bisection
+    and reports its piece count as ``bisection_segments``.
+    ``single_fit`` replaces the single-piece fitter (default
+    ``engine.fit.fit``).  Returns a :class:`PiecewiseResult`.
+    """
+    if continuity not in CONTINUITIES:
+        raise ElasticaError("continuity must be one of %s; got %r" % (", ".join(CONTINUITIES),
+                                                                       continuity))
+    if model != "continuous":
+        raise ElasticaError("the piecewise fit supports model='continuous' only; got %r"
+                            % (model,))
+    tol = _positive("tolerance", tolerance)
+    if tol is None:
+        raise ElasticaError("tolerance must be a positive number; got None")
+    try:
+        max_segments = int(max_segments)
+    except (TypeError, ValueError):
+        raise ElasticaError("max_segments must be an integer; got %r" % (max_segments,)) from None
+    if max_segments < 1:
+        raise ElasticaError("max_segments must be at least 1; got %d" % max_segments)
+    limits = blade.BladeLimits(bool(no_inflection), _positive("max_curvature", max_curvature),
+                               _positive("max_length", max_length))
+    arr = clean_points(points, allow_closed=True)
+    closed = is_closed(arr) if closed is None else bool(closed)
+    if closed and not is_closed(arr):
+        arr = np.vstack([arr, arr[:1]])
+    if closed:
+        arr[-1] = arr[0]
+        max_segments = max(max_segments, 2)
+    single_fit = single_fit or _lead_fit
+
+    s_full = chord_arclength(arr)
+    L = float(s_full[-1])
+    centre = arr[:-1].mean(axis=0) if closed else arr.mean(axis=0)
+    P = (arr - centre) / L
+    s = s_full / L
+    tol_n = tol / L
+    limits_n = limits.scaled(L)
+
+    work = _working_indices(s, closed, WORK_POINTS)
+    angles = np.array([local_frame(P, s, int(i), closed)[0] for i in work])
+    fitter = segmentation.SpanFitter(P[work], angles, closed=closed, continuity=continuity,
+                                     tolerance=tol_n, margin=MARGIN[continuity],
+                                     limits=limits_n, single_fit=single_fit)
+    last = len(work) - 1
+    cands = segmentation.greedy(fitter, 0, last, max_segments=max_segments,
+                                min_pieces=2 if closed else 1)
+    cands = segmentation.merge(fitter, cands, closed=closed)
+    greedy_count = len(cands)
+    bisection_count = None
+    if compare_bisection:
+        bisection_count = len(segmentation.bisect(fitter, s[work], 0, last,
+                                                  max_segments=max_segments))
+
+    ends = Ends()
+    if hold_ends and not closed:
+        ends = Ends(P[0].copy(), float(angles[0]), P[-1].copy(), float(angles[-1]))
+    data_pts = P[:-1] if closed else P
+
+    while True:
+        templates = [_template(c, fitter) for c in cands]
+        outcome = joint_fit(templates, data_pts, closed=closed, continuity=continuity,
+                            ends=ends, limits=limits_n, scale=tol_n)
+        dev, owner, dist = _deviations(outcome.pieces, data_pts, closed)
+        worst = int(np.argmax(dev))
+        if dev[worst] <= tol_n or len(cands) >= max_segments:
+            break
+        c = cands[worst]
+        if c.j - c.i < 2 * segmentation.MIN_SPAN:
+            break
+        k = (c.i + c.j) // 2
+        cands[worst:worst + 1] = [fitter(c.i, k), fitter(k, c.j)]
+
+    return assemble(outcome, cands, data_pts, owner, dist, dev, closed=closed,
+                    continuity=continuity, limits=limits, tolerance=tol, centre=centre,
+                    scale=L, greedy_count=greedy_count, bisection_count=bisection_count,
+                    fits=fitter.fits, hold_ends=hold_ends and not closed)
+
+
+def _template(cand, fitter):
+    """The start curve of a piece for the joint fit (a free fit if the held one failed)."""
+    if cand.elastica is not None:
+        return cand.elastica
+    pts = fitter.span_points(cand.i, cand.j)
+    try:
+        return fitter.single_fit(pts, fix_endpoints=False, fix_tangents=False,
+                                 tangents=None).elastica
+    except (ValueError, ArithmeticError) as exc:
+        raise ElasticaError("no elastica could be fitted to piece %d..%d of the working sample: %s"
+                            % (cand.i, cand.j, exc)) from None

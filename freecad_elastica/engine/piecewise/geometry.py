@@ -1,0 +1,137 @@
+"""Distances between an elastica chain and the input polyline, and input tangents.
+
+Decisions (the paper measures L² distances only; a blade maker needs a
+worst-case bound):
+
+* The distance of a point to a piece is the distance to its nearest point
+  γ(t), t ∈ [0, 1] (foot point found by dense sampling and Gauss–Newton
+  steps, clamped to the segment).
+* The *deviation* of a chain from the input is two-sided: the larger of the
+  worst input point → chain distance and the worst chain point → input
+  polyline distance (a Hausdorff distance on samples).  Measuring only the
+  first would miss a piece that bulges away between input points.
+* Input tangent angles and curvatures at a sample are taken from a local
+  cubic least-squares fit in arc length over a window of neighbours
+  (periodic for closed input), which is exact for cubics and accurate to
+  O(h³) on smooth curves.
+"""
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+#: dense samples per piece used to start the foot-point search
+DENSE = 257
+
+
+def foot_points(piece, pts, iterations=4, t=None):
+    """Parameters t ∈ [0, 1] of the nearest points of ``piece`` to ``pts`` and the distances.
+
+    Without a start ``t`` the search starts from the nearest of ``DENSE``
+    samples of the piece.
+    """
+    pts = np.asarray(pts, dtype=float)
+    if t is None:
+        grid = np.linspace(0.0, 1.0, DENSE)
+        _, idx = cKDTree(piece.points(grid)).query(pts)
+        t = grid[idx]
+    t = np.asarray(t, dtype=float).copy()
+    for _ in range(iterations):
+        # Gauss-Newton on |γ(t) - x|²: t += (x - γ)·γ' / |γ'|²
+        g = piece.points(t)
+        v = piece.velocity(t)
+        step = np.einsum("ij,ij->i", pts - g, v) / np.maximum(np.einsum("ij,ij->i", v, v), 1e-300)
+        t = np.clip(t + step, 0.0, 1.0)
+    d = np.hypot(*(piece.points(t) - pts).T)
+    return t, d
+
+
+def assign_to_chain(pieces, pts, closed=False):
+    """For each point, the nearest piece, its foot parameter and distance.
+
+    Candidates are the piece whose dense sample is nearest and its two
+    neighbours (cyclically when ``closed``), so points near a join go to the
+    piece that really is nearest.
+    """
+    m = len(pieces)
+    grid = np.linspace(0.0, 1.0, DENSE)
+    dense = np.concatenate([p.points(grid) for p in pieces])
+    owner = np.repeat(np.arange(m), DENSE)
+    _, idx = cKDTree(dense).query(pts)
+    first = owner[idx]
+    best_piece = first.copy()
+    best_t = np.zeros(len(pts))
+    best_d = np.full(len(pts), np.inf)
+    for shift in (0, -1, 1):
+        cand = first + shift
+        if closed:
+            cand %= m
+        for i in range(m):
+            sel = np.flatnonzero(cand == i)
+            if not len(sel):
+                continue
+            t, d = foot_points(pieces[i], pts[sel])
+            better = d < best_d[sel]
+            best_d[sel[better]] = d[better]
+            best_t[sel[better]] = t[better]
+            best_piece[sel[better]] = i
+    return best_piece, best_t, best_d
+
+
+def polyline_distance(query, poly):
+    """Distance of each ``query`` point to the polyline through ``poly``."""
+    poly = np.asarray(poly, dtype=float)
+    k = min(4, len(poly))
+    _, near = cKDTree(poly).query(query, k=k)
+    near = np.atleast_2d(near.T).T if k > 1 else near[:, None]
+    best = np.full(len(query), np.inf)
+    for col in range(near.shape[1]):
+        v = near[:, col]
+        for a in (v - 1, v):
+            ok = (a >= 0) & (a + 1 < len(poly))
+            a = np.clip(a, 0, len(poly) - 2)
+            p, q = poly[a], poly[a + 1]
+            e = q - p
+            u = np.clip(np.einsum("ij,ij->i", query - p, e)
+                        / np.maximum(np.einsum("ij,ij->i", e, e), 1e-300), 0.0, 1.0)
+            d = np.hypot(*(p + u[:, None] * e - query).T)
+            best = np.where(ok & (d < best), d, best)
+    return best
+
+
+def piece_to_input(piece, poly, samples=None):
+    """Worst distance of ``piece`` (densely sampled) to the input polyline ``poly``."""
+    n = samples or max(DENSE, 2 * len(poly))
+    return float(np.max(polyline_distance(piece.points(np.linspace(0, 1, n)), poly)))
+
+
+def local_frame(pts, s, i, closed=False, half=4):
+    """Tangent angle and curvature of the sampled curve at sample ``i`` (local cubic fit)."""
+    n = len(pts)
+    if closed:
+        # pts[-1] repeats pts[0]; work on the n-1 distinct points cyclically
+        m = n - 1
+        L = s[-1]
+        offs = np.arange(-half, half + 1)
+        j = (i + offs) % m
+        sj = s[j] - s[i % m]
+        sj = np.where(offs > 0, np.where(sj < 0, sj + L, sj), np.where(sj > 0, sj - L, sj))
+        P = pts[j]
+    else:
+        lo = max(0, min(i - half, n - 2 * half - 1))
+        hi = min(n, lo + 2 * half + 1)
+        sj = s[lo:hi] - s[i]
+        P = pts[lo:hi]
+    deg = min(3, len(sj) - 1)
+    scale = max(np.max(np.abs(sj)), 1e-300)
+    V = np.vander(sj / scale, deg + 1, increasing=True)
+    coef, *_ = np.linalg.lstsq(V, P, rcond=None)
+    d1 = coef[1] / scale
+    d2 = 2.0 * coef[2] / scale ** 2 if deg >= 2 else np.zeros(2)
+    angle = float(np.arctan2(d1[1], d1[0]))
+    kappa = float((d1[0] * d2[1] - d1[1] * d2[0]) / max(np.hypot(*d1) ** 3, 1e-300))
+    return angle, kappa
+
+
+def wrap_angle(a):
+    """``a`` reduced to (-π, π]; used for tangent-angle differences."""
+    return np.pi - np.mod(np.pi - a, 2.0 * np.pi)

@@ -1,0 +1,291 @@
+"""The joint fit of a whole chain of elastica with the continuity as constraints (§5).
+
+All pieces' seven parameters (k, s0, ℓ, S, φ, x0, y0) are optimized in one
+SLSQP run.  The objective is the sum over pieces of the §4 objective
+
+    F_i = ½ Σ_j w_j |γ_i(τ_j) − x_j|²
+
+over the input samples x_j assigned to piece i, with τ_j the foot
+parameters.  Between SLSQP runs the samples are re-assigned to the nearest
+piece and their τ_j re-projected (parameter correction), so the joins slide
+to where the data want them and an exact elastica chain is recovered
+exactly, not only to the accuracy of the chord-length parameterization.
+
+Constraints at each join i → i+1 (and last → first for a closed chain):
+G0: γ_i(1) = γ_{i+1}(0); G1: plus equal tangent angles, taken as the
+wrapped difference in (−π, π] so that 2π turns do not count; G2: plus equal
+curvature (2.4).  With ``ends`` held, the chain's first and last points
+and tangent angles equal the input's.  Blade limits are inequalities (see
+``blade.inequalities``).  The work is done in coordinates normalized to
+the curve length (the caller's business), where every tolerance is relative.
+"""
+
+import dataclasses
+from typing import Optional
+
+import numpy as np
+
+from . import pieces as pc
+from .blade import inequalities
+from .geometry import assign_to_chain, foot_points, wrap_angle
+from .solver import gauss_newton, minimize
+
+#: most data samples per piece in one SLSQP run (more cost time, not accuracy)
+PER_PIECE = 120
+
+
+@dataclasses.dataclass
+class Ends:
+    """Held chain ends (None when free or closed): points and tangent angles."""
+
+    start_point: Optional[np.ndarray] = None
+    start_angle: Optional[float] = None
+    end_point: Optional[np.ndarray] = None
+    end_angle: Optional[float] = None
+
+
+@dataclasses.dataclass
+class JointOutcome:
+    pieces: list
+    objective: float
+    converged: bool
+    message: str
+    evaluations: int
+    violation: float
+
+
+class _Chain:
+    """Parameter vector <-> pieces, with the constraint functions of the chain."""
+
+    def __init__(self, templates, closed, continuity, ends, limits):
+        self.templates = list(templates)
+        self.m = len(self.templates)
+        self.masks = [pc.free_mask(p) for p in self.templates]
+        self.closed = closed
+        self.order = {"G0": 0, "G1": 1, "G2": 2}[continuity]
+        self.ends = ends
+        self.limits = limits
+        self.signs = [_curvature_sign(p) for p in self.templates]
+        self._cache = (None, None)
+
+    def x0(self):
+        return np.concatenate([pc.params_of(p) for p in self.templates])
+
+    def bounds(self):
+        lo = np.full(7 * self.m, -np.inf)
+        lo[0::7] = 0.0
+        lo[3::7] = 1e-9
+        for i, mask in enumerate(self.masks):
+            lo[7 * i:7 * i + 7][~mask] = -np.inf
+        return lo
+
+    def build(self, x):
+        key = x.tobytes()
+        if self._cache[0] != key:
+            built = [pc.rebuild(t, x[7 * i:7 * i + 7]) for i, t in enumerate(self.templates)]
+            self._cache = (key, built)
+        return self._cache[1]
+
+    def joins(self):
+        last = self.m if self.closed else self.m - 1
+        return [(i, (i + 1) % self.m) for i in range(last)]
+
+    def n_eq(self):
+        per_join = 2 + (self.order >= 1) + (self.order >= 2)
+        n = per_join * len(self.joins())
+        if self.ends.start_point is not None:
+            n += 2 + (self.ends.start_angle is not None)
+        if self.ends.end_point is not None:
+            n += 2 + (self.ends.end_angle is not None)
+        return n
+
+    def eq(self, x):
+        parts = self.build(x)
+        rows, jacs = [], []
+
+        def add(value, blocks):
+            row = np.zeros(7 * self.m)
+            for i, g in blocks:
+                row[7 * i:7 * i + 7] += g
+            rows.append(value)
+            jacs.append(row)
+
+        for i, j in self.joins():
+            pa, ja = pc.points_and_jac(parts[i], 1.0, self.masks[i])
+            pb, jb = pc.points_and_jac(parts[j], 0.0, self.masks[j])
+            for c in range(2):
+                add(pa[0, c] - pb[0, c], [(i, ja[0, c]), (j, -jb[0, c])])
+            if self.order >= 1:
+                aa, ga = pc.angle_and_jac(parts[i], 1.0, self.masks[i])
+                ab, gb = pc.angle_and_jac(parts[j], 0.0, self.masks[j])
+                add(wrap_angle(aa[0] - ab[0]), [(i, ga[0]), (j, -gb[0])])
+            if self.order >= 2:
+                ka, ga = pc.curvature_and_jac(parts[i], 1.0, self.masks[i])
+                kb, gb = pc.curvature_and_jac(parts[j], 0.0, self.masks[j])
+                add(ka[0] - kb[0], [(i, ga[0]), (j, -gb[0])])
+        for which, t, point, angle in ((0, 0.0, self.ends.start_point, self.ends.start_angle),
+                                       (self.m - 1, 1.0, self.ends.end_point, self.ends.end_angle)):
+            if point is None:
+                continue
+            p, jp = pc.points_and_jac(parts[which], t, self.masks[which])
+            for c in range(2):
+                add(p[0, c] - point[c], [(which, jp[0, c])])
+            if angle is not None:
+                a, ga = pc.angle_and_jac(parts[which], t, self.masks[which])
+                add(wrap_angle(a[0] - angle), [(which, ga[0])])
+        return np.array(rows, dtype=float), np.array(jacs, dtype=float).reshape(len(rows), 7 * self.m)
+
+    def ineq(self, x):
+        parts = self.build(x)
+        values, jac = [], []
+        for i, piece in enumerate(parts):
+            v, g = inequalities(piece, self.masks[i], self.limits, self.signs[i])
+            for row_v, row_g in zip(v, g):
+                full = np.zeros(7 * self.m)
+                full[7 * i:7 * i + 7] = row_g
+                values.append(row_v)
+                jac.append(full)
+        return np.array(values, dtype=float), np.array(jac, dtype=float).reshape(len(values), 7 * self.m)
+
+    def n_ineq(self):
+        v, _ = self.ineq(self.x0())
+        return len(v)
+
+
+def _curvature_sign(piece):
+    kap = np.asarray(piece.curvature(np.linspace(0.0, 1.0, 33)))
+    return 1.0 if float(np.sum(kap)) >= 0.0 else -1.0
+
+
+def _piece_data(owner, tau, pts, lengths, per_piece):
+    """Per piece: sample indices (thinned to ``per_piece``), foot parameters and weights."""
+    data = []
+    for i, length in enumerate(lengths):
+        sel = np.flatnonzero(owner == i)
+        sel = sel[np.argsort(tau[sel], kind="stable")]
+        if len(sel) > per_piece:
+            sel = sel[np.unique(np.linspace(0, len(sel) - 1, per_piece).round().astype(int))]
+        t = tau[sel]
+        # trapezoid weights in τ: Σ w f ≈ ∫₀¹ f dt (times the piece length, a constant)
+        w = np.zeros(len(t))
+        if len(t) > 1:
+            dt = np.diff(t)
+            w[:-1] += 0.5 * dt
+            w[1:] += 0.5 * dt
+        w += 1e-3 / max(len(t), 1)  # keep isolated samples from getting zero weight
+        data.append((sel, t, w * length))
+    return data
+
+
+def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
+              rounds=4, per_piece=PER_PIECE, max_eval=300):
+    """Fit the chain started at ``templates`` to ``pts`` (normalized coordinates).
+
+    ``scale`` is the distance regarded as O(1) in the objective (the
+    tolerance): F is divided by scale² to keep SLSQP's numbers moderate.
+    """
+    pts = np.asarray(pts, dtype=float)
+    chain = _Chain(templates, closed, continuity, ends, limits)
+    m = chain.m
+    x = chain.x0()
+    n_eq, n_ineq = chain.n_eq(), chain.n_ineq()
+    lower = chain.bounds()
+    evaluations, message, converged, f_prev = 0, "", True, np.inf
+    owner, tau, _ = assign_to_chain(chain.build(x), pts, closed)
+    for _ in range(rounds):
+        lengths = [pc.length_and_grad(p)[0] for p in chain.build(x)]
+        data = _piece_data(owner, tau, pts, lengths, per_piece)
+        res = _residuals(chain, data, pts, scale)
+        x, ev, ok, message = gauss_newton(res, x, eq=chain.eq if n_eq else None, lower=lower)
+        evaluations += ev
+        if limits.active:
+            # blade limits are inequalities: SLSQP from the Gauss-Newton point
+            fun = _as_objective(res)
+            out = minimize(fun, x, eq=chain.eq if n_eq else None, n_eq=n_eq,
+                           ineq=chain.ineq if n_ineq else None, n_ineq=n_ineq,
+                           lower=lower, max_eval=max_eval)
+            x, ok, message = out.x, out.converged, out.message
+            evaluations += out.evaluations
+        converged = ok
+        f = 0.5 * float(np.sum(res(x)[0] ** 2))
+        new_owner, new_tau, _ = assign_to_chain(chain.build(x), pts, closed)
+        counts = np.bincount(new_owner, minlength=m)
+        moved = float(np.max(np.abs(new_tau - tau))) if np.array_equal(new_owner, owner) else 1.0
+        if np.all(counts >= 3):
+            owner, tau = new_owner, new_tau
+        if moved < 1e-12 or abs(f_prev - f) <= 1e-12 * max(f, 1e-30) or f < 1e-24:
+            f_prev = f
+            break
+        f_prev = f
+    x = _polish(chain, x) if n_eq else x
+    viol = 0.0
+    if n_eq:
+        viol = float(np.max(np.abs(chain.eq(x)[0])))
+    if n_ineq:
+        viol = max(viol, float(np.max(chain.ineq(x)[0])))
+    return JointOutcome(pieces=chain.build(x), objective=float(f_prev if np.isfinite(f_prev) else 0.0),
+                        converged=bool(converged), message=message, evaluations=evaluations,
+                        violation=viol)
+
+
+def _residuals(chain, data, pts, scale):
+    """Distance residuals of the samples to their pieces, foot points re-projected each call.
+
+    For a sample whose foot point is inside its piece the residual is the
+    signed normal distance n·(γ(τ*) − x) with derivative n·∂γ/∂p (exact:
+    ∂γ/∂τ ⟂ n at a foot point); at a clamped end (τ* = 0 or 1) it is the
+    2-vector γ(τ*) − x.  Weights √w, divided by ``scale``.
+    """
+    feet = [np.asarray(t, dtype=float).copy() for (_, t, _) in data]
+
+    def res(xv):
+        parts = chain.build(xv)
+        rs, Js = [], []
+        for i, (sel, _, w) in enumerate(data):
+            if not len(sel):
+                continue
+            x = pts[sel]
+            t, _ = foot_points(parts[i], x, iterations=3, t=feet[i])
+            feet[i] = t
+            g, jac = pc.points_and_jac(parts[i], t, chain.masks[i])
+            v = np.asarray(parts[i].velocity(t), dtype=float).reshape(-1, 2)
+            nrm = np.column_stack([-v[:, 1], v[:, 0]]) / np.maximum(np.hypot(*v.T), 1e-300)[:, None]
+            sw = np.sqrt(w) / scale
+            inner = (t > 0.0) & (t < 1.0)
+            full = np.zeros((len(sel), 7 * chain.m))
+            rows = np.einsum("ij,ij->i", nrm, g - x) * sw
+            full[:, 7 * i:7 * i + 7] = np.einsum("ij,ijp->ip", nrm, jac) * sw[:, None]
+            rs.append(rows[inner])
+            Js.append(full[inner])
+            for c in range(2):
+                part = np.zeros((int(np.sum(~inner)), 7 * chain.m))
+                part[:, 7 * i:7 * i + 7] = jac[~inner, c, :] * sw[~inner, None]
+                rs.append((g[~inner, c] - x[~inner, c]) * sw[~inner])
+                Js.append(part)
+        return np.concatenate(rs), np.concatenate(Js)
+    return res
+
+
+def _as_objective(res):
+    def fun(xv):
+        r, J = res(xv)
+        return 0.5 * float(r @ r), J.T @ r
+    return fun
+
+
+def _polish(chain, x, steps=4):
+    """Newton steps onto the equality constraints (minimum-norm corrections).
+
+    SLSQP stops at |c| ≈ its tolerance; a few Gauss–Newton steps x ← x − J⁺c
+    make the joins continuous to rounding level without moving the fit.
+    """
+    for _ in range(steps):
+        c, jac = chain.eq(x)
+        if np.max(np.abs(c)) < 1e-15:
+            break
+        dx = np.linalg.lstsq(jac, c, rcond=None)[0]
+        trial = x - dx
+        if np.max(np.abs(chain.eq(trial)[0])) >= np.max(np.abs(c)):
+            break
+        x = trial
+    return x

@@ -1,0 +1,93 @@
+"""One piece of the chain as a function of its seven parameters (k, s0, ℓ, S, φ, x0, y0).
+
+The joint fit varies the parameters of all pieces at once and needs, per
+piece, the points, the end tangent angles and the curvatures with their
+derivatives.  The analytic ``jacobian`` of ``Elastica`` is used for points;
+tangent-angle and curvature derivatives use the Elastica's own
+``tangent_angle_jacobian`` / ``curvature_jacobian`` when it has them and
+central differences in the parameters otherwise (both are smooth in the
+parameters, so central differences are accurate to ~1e-10 relative, ample
+for constraint Jacobians; the constraint *values* are always exact).
+
+A circular arc (k = ∞) keeps k fixed: only its six finite parameters vary.
+"""
+
+import math
+
+import numpy as np
+
+NAMES = ("k", "s0", "ell", "S", "phi", "x0", "y0")
+
+
+def params_of(piece):
+    return np.array([float(getattr(piece, n)) for n in NAMES])
+
+
+def rebuild(template, params):
+    """A curve of ``template``'s class with the seven ``params``."""
+    d = template.to_dict()
+    for name, value in zip(NAMES, params):
+        if name in d and not (name == "k" and math.isinf(float(d["k"]))):
+            d[name] = float(value)
+    return type(template).from_dict(d)
+
+
+def free_mask(piece):
+    """Which of the seven parameters the joint fit may move (k stays ∞ for arcs)."""
+    p = params_of(piece)
+    return np.isfinite(p)
+
+
+def _central(func, template, params, mask, wrap=False):
+    """Central-difference derivative of ``func(curve)`` (an array) w.r.t. the free params."""
+    base = np.atleast_1d(func(rebuild(template, params)))
+    jac = np.zeros((len(base), len(params)))
+    for i in np.flatnonzero(mask):
+        h = 1e-6 * max(1.0, abs(params[i]))
+        up, dn = params.copy(), params.copy()
+        up[i] += h
+        dn[i] -= h
+        diff = np.atleast_1d(func(rebuild(template, up))) - np.atleast_1d(func(rebuild(template, dn)))
+        if wrap:
+            diff = np.pi - np.mod(np.pi - diff, 2.0 * np.pi)
+        jac[:, i] = diff / (2.0 * h)
+    return base, jac
+
+
+def angle_and_jac(piece, t, mask):
+    """Tangent angles at ``t`` (array) and their (len(t), 7) parameter Jacobian."""
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    if hasattr(piece, "tangent_angle_jacobian"):
+        jac = np.asarray(piece.tangent_angle_jacobian(t), dtype=float).reshape(len(t), 7)
+        if np.all(np.isfinite(jac[:, mask])):
+            return np.atleast_1d(piece.tangent_angle(t)), np.where(mask, jac, 0.0)
+    return _central(lambda c: c.tangent_angle(t), piece, params_of(piece), mask, wrap=True)
+
+
+def curvature_and_jac(piece, t, mask):
+    """Curvatures at ``t`` and their (len(t), 7) parameter Jacobian."""
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    if hasattr(piece, "curvature_jacobian"):
+        jac = np.asarray(piece.curvature_jacobian(t), dtype=float).reshape(len(t), 7)
+        if np.all(np.isfinite(jac[:, mask])):
+            return np.atleast_1d(piece.curvature(t)), np.where(mask, jac, 0.0)
+    return _central(lambda c: c.curvature(t), piece, params_of(piece), mask)
+
+
+def points_and_jac(piece, t, mask):
+    """Points at ``t`` (n, 2) and the (n, 2, 7) Jacobian with fixed columns zeroed."""
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    jac = np.asarray(piece.jacobian(t), dtype=float)
+    if not np.all(np.isfinite(jac[:, :, mask])):
+        pts, j2 = _central(lambda c: c.points(t).ravel(), piece, params_of(piece), mask)
+        return pts.reshape(-1, 2), j2.reshape(len(t), 2, 7)
+    return np.asarray(piece.points(t)).reshape(-1, 2), np.where(mask, jac, 0.0)
+
+
+def length_and_grad(piece):
+    """Piece length S·|ℓ| and its gradient in the seven parameters."""
+    p = params_of(piece)
+    g = np.zeros(7)
+    g[2] = p[3] * math.copysign(1.0, p[2])
+    g[3] = abs(p[2])
+    return p[3] * abs(p[2]), g

@@ -1,0 +1,155 @@
+"""``PiecewiseResult``: the fitted chain, per piece ``FitResult`` objects and the segment table."""
+
+import dataclasses
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from ..objective import r4
+from ..results import FitResult
+from . import blade
+from .geometry import wrap_angle
+from .table import SegmentTable, segment_row
+
+
+@dataclasses.dataclass
+class PiecewiseResult:
+    """A chain of elastica fitted within ``tolerance``.
+
+    ``segments``: one :class:`FitResult` per piece, in order along the
+    curve (``.elastica`` in input units; ``max_distance`` its two-sided
+    deviation from the input points it covers).  ``max_distance``: the
+    largest of them.  ``joins``: per join the point gap, the tangent angle
+    difference (wrapped) and the curvature difference.  ``blade``: per
+    piece the blade checks that were asked for; ``failed_pieces``: indices
+    of pieces that miss the tolerance or a blade limit.
+    ``bisection_segments``: the piece count of §5's plain bisection (None
+    if not computed); ``search_segments``: the count the greedy search and
+    merging gave before the joint fit.
+    """
+
+    segments: List[FitResult]
+    max_distance: float
+    tolerance: float
+    continuity: str
+    closed: bool
+    converged: bool
+    message: str
+    table: SegmentTable
+    joins: List[Dict[str, float]]
+    blade: List[Dict[str, bool]]
+    failed_pieces: List[int]
+    bisection_segments: Optional[int]
+    search_segments: int
+    single_fits: int
+    hold_ends: bool
+    limits: Any = None
+
+    @property
+    def elastica(self):
+        return [seg.elastica for seg in self.segments]
+
+    def __len__(self):
+        return len(self.segments)
+
+    def to_dict(self, *, with_points=False):
+        return {
+            "segments": [seg.to_dict(with_points=with_points) for seg in self.segments],
+            "count": len(self.segments),
+            "max_distance": float(self.max_distance),
+            "tolerance": float(self.tolerance),
+            "continuity": self.continuity,
+            "closed": bool(self.closed),
+            "converged": bool(self.converged),
+            "message": self.message,
+            "table": self.table.to_dict(),
+            "joins": self.joins,
+            "blade": self.blade,
+            "failed_pieces": list(self.failed_pieces),
+            "bisection_segments": self.bisection_segments,
+            "search_segments": int(self.search_segments),
+            "single_fits": int(self.single_fits),
+            "hold_ends": bool(self.hold_ends),
+        }
+
+
+def to_input_units(curve, centre, scale):
+    """The curve x ↦ centre + scale·x of a normalized ``curve``."""
+    d = curve.to_dict()
+    d["S"] = float(d["S"]) * scale
+    d["x0"] = float(centre[0]) + scale * float(d["x0"])
+    d["y0"] = float(centre[1]) + scale * float(d["y0"])
+    return type(curve).from_dict(d)
+
+
+def join_residuals(pieces, closed):
+    """Point gap, wrapped tangent angle difference and curvature difference at each join."""
+    out = []
+    m = len(pieces)
+    for i in range(m if closed else m - 1):
+        a, b = pieces[i], pieces[(i + 1) % m]
+        gap = float(np.hypot(*(np.asarray(a.points([1.0]))[0] - np.asarray(b.points([0.0]))[0])))
+        dth = float(wrap_angle(float(a.tangent_angle(1.0)) - float(b.tangent_angle(0.0))))
+        dk = float(a.curvature(1.0)) - float(b.curvature(0.0))
+        out.append({"join": i, "point_gap": gap, "angle_difference": dth,
+                    "curvature_difference": float(dk)})
+    return out
+
+
+def assemble(outcome, cands, pts, owner, dist, dev, *, closed, continuity, limits, tolerance,
+             centre, scale, greedy_count, bisection_count, fits, hold_ends):
+    """Build the result in input units from the normalized joint-fit ``outcome``."""
+    pieces = [to_input_units(p, centre, scale) for p in outcome.pieces]
+    real_pts = centre + scale * pts
+    segments, rows, checks_all, failed = [], [], [], []
+    for i, piece in enumerate(pieces):
+        mine = owner == i
+        d = dist[mine] * scale
+        length = float(piece.length)
+        # F of §4 with the samples' spacing as weights: ½ Σ w d², R4 = sqrt(2F/L³)
+        w = length / max(int(np.sum(mine)), 1)
+        F = 0.5 * w * float(np.sum(d ** 2))
+        checks = blade.check(piece, limits)
+        kmax = blade.max_abs_curvature(piece)
+        inflect = blade.has_inflection(piece)
+        deviation = float(dev[i] * scale)
+        ok = deviation <= tolerance and all(checks.values())
+        if not ok:
+            failed.append(i)
+        start = cands[i].elastica if i < len(cands) else None
+        segments.append(FitResult(
+            elastica=piece, points=real_pts[mine], R4=r4(F, length), objective=F,
+            max_distance=deviation, rms_distance=float(np.sqrt(np.mean(d ** 2))) if len(d) else 0.0,
+            iterations=0, evaluations=int(outcome.evaluations), gradient_norm=0.0,
+            converged=bool(outcome.converged and ok), message=outcome.message,
+            constraint_violation=float(outcome.violation),
+            constraint_residuals={"joint_fit_violation": float(outcome.violation)},
+            residuals={}, start=None if start is None else to_input_units(start, centre, scale),
+            model="continuous", length=length, fix_endpoints=True, fix_tangents=continuity != "G0"))
+        rows.append(segment_row(i, piece, kmax, inflect, deviation, checks))
+        checks_all.append(checks)
+    limit_cols = ["meets_" + k for k in (checks_all[0] if checks_all else {})]
+    table = SegmentTable(rows, limit_cols)
+    max_distance = float(np.max(dev) * scale)
+    joins = join_residuals(pieces, closed)
+    converged = bool(not failed and outcome.violation < 1e-8)
+    if converged:
+        message = "%d pieces within %.3g (max deviation %.3g)" % (len(pieces), tolerance,
+                                                                  max_distance)
+    else:
+        reasons = []
+        for i in failed:
+            why = [n for n, ok in checks_all[i].items() if not ok]
+            if segments[i].max_distance > tolerance:
+                why.insert(0, "tolerance (deviation %.3g)" % segments[i].max_distance)
+            reasons.append("piece %d misses %s" % (i, ", ".join(why)))
+        if outcome.violation >= 1e-8:
+            reasons.append("join constraints violated by %.3g" % outcome.violation)
+        message = "; ".join(reasons)
+    return PiecewiseResult(
+        segments=segments, max_distance=max_distance, tolerance=float(tolerance),
+        continuity=continuity, closed=bool(closed), converged=converged, message=message,
+        table=table, joins=joins, blade=checks_all, failed_pieces=failed,
+        bisection_segments=bisection_count, search_segments=int(greedy_count),
+        single_fits=int(fits), hold_ends=bool(hold_ends), limits=limits)
+

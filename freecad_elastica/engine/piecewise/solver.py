@@ -1,0 +1,159 @@
+"""NLopt SLSQP with equality *and* inequality constraints, keeping the best feasible point.
+
+A thin extension of the shared wrapper ``engine.slsqp.minimize``, which has
+equality constraints only; the blade limits of the piecewise fit (maximum
+curvature, maximum length, no inflection) are inequalities c(x) ≤ 0.
+Same conventions: ``fun(x) -> (f, grad)``, constraints return (values,
+Jacobian), RoundoffLimited means "probably done".
+"""
+
+import dataclasses
+
+import nlopt
+import numpy as np
+
+
+@dataclasses.dataclass
+class Outcome:
+    x: np.ndarray
+    f: float
+    evaluations: int
+    converged: bool
+    message: str
+    violation: float
+
+
+def minimize(fun, x0, *, eq=None, n_eq=0, ineq=None, n_ineq=0, lower=None, upper=None,
+             eq_tol=1e-12, feas_tol=1e-10, ftol_rel=1e-14, xtol_rel=1e-12, max_eval=400):
+    """Minimize ``fun`` subject to ``eq(x) = 0``, ``ineq(x) ≤ 0`` and bounds."""
+    x0 = np.asarray(x0, dtype=float)
+    n = len(x0)
+    opt = nlopt.opt(nlopt.LD_SLSQP, n)
+    if lower is not None:
+        opt.set_lower_bounds(np.asarray(lower, dtype=float))
+        x0 = np.maximum(x0, lower)
+    if upper is not None:
+        opt.set_upper_bounds(np.asarray(upper, dtype=float))
+        x0 = np.minimum(x0, upper)
+    best = {"x": x0.copy(), "f": np.inf, "viol": np.inf, "evals": 0}
+
+    def violation(x):
+        v = 0.0
+        if n_eq:
+            v = max(v, float(np.max(np.abs(eq(x)[0]))))
+        if n_ineq:
+            v = max(v, float(np.max(ineq(x)[0])))
+        return v
+
+    def objective(x, grad):
+        best["evals"] += 1
+        f, g = fun(x)
+        if not np.isfinite(f) or not np.all(np.isfinite(g)):
+            f, g = 1e300, np.zeros(n)
+        if grad.size > 0:
+            grad[:] = g
+        if f < best["f"]:
+            viol = violation(x)
+            if viol <= feas_tol:
+                best.update(x=x.copy(), f=f, viol=viol)
+        return float(f)
+
+    def wrap(func):
+        def constraint(result, x, grad):
+            c, jac = func(x)
+            bad = ~np.isfinite(c)
+            result[:] = np.where(bad, 1e10, c)
+            if grad.size > 0:
+                grad[:] = np.nan_to_num(jac, nan=0.0, posinf=0.0, neginf=0.0)
+        return constraint
+
+    opt.set_min_objective(objective)
+    if n_eq:
+        opt.add_equality_mconstraint(wrap(eq), np.full(n_eq, eq_tol))
+    if n_ineq:
+        opt.add_inequality_mconstraint(wrap(ineq), np.full(n_ineq, eq_tol))
+    opt.set_ftol_rel(ftol_rel)
+    opt.set_xtol_rel(xtol_rel)
+    opt.set_maxeval(int(max_eval))
+    try:
+        x = opt.optimize(x0)
+        code = opt.last_optimize_result()
+        converged = code in (nlopt.SUCCESS, nlopt.FTOL_REACHED, nlopt.XTOL_REACHED)
+        message = "SLSQP finished (nlopt code %d)" % code
+    except nlopt.RoundoffLimited:
+        x, converged, message = best["x"], True, "roundoff-limited: kept the best feasible point"
+    except (RuntimeError, ValueError) as exc:
+        x, converged, message = best["x"], False, "SLSQP stopped (%s)" % exc
+    f = float(fun(x)[0])
+    viol = violation(x)
+    if (viol > feas_tol or not f <= best["f"]) and np.isfinite(best["f"]):
+        x, f, viol = best["x"], best["f"], best["viol"]
+    if best["evals"] >= max_eval:
+        converged, message = False, "evaluation limit (%d) reached" % max_eval
+    return Outcome(x=np.asarray(x), f=float(f), evaluations=best["evals"],
+                   converged=bool(converged and viol <= feas_tol), message=message,
+                   violation=float(viol))
+
+
+def gauss_newton(residuals, x0, *, eq=None, lower=None, max_iter=60, xtol=1e-13):
+    """Constrained Gauss–Newton (Levenberg–Marquardt SQP) for min ½|r(x)|² s.t. c(x) = 0.
+
+    ``residuals(x) -> (r, J)``, ``eq(x) -> (c, C)``.  Each step solves the
+    damped, linearized KKT system
+
+        [JᵀJ + μD  Cᵀ] [dx]   [−Jᵀr]
+        [C         0 ] [λ ] = [−c  ]
+
+    (D = diag JᵀJ, Marquardt's scaling) and is accepted when the merit
+    ½|r|² + ρ|c|₁ decreases (ρ above the multipliers).  For a data set
+    that an elastica chain fits exactly the residual goes to zero and the
+    convergence is quadratic, where quasi-Newton SLSQP stalls.  ``lower``
+    bounds are kept by clipping.
+    """
+    x = np.asarray(x0, dtype=float).copy()
+    if lower is not None:
+        x = np.maximum(x, lower)
+    n = len(x)
+    mu, rho, evaluations = 1e-3, 1.0, 0
+
+    def merit(xv):
+        r, J = residuals(xv)
+        c, C = eq(xv) if eq is not None else (np.zeros(0), np.zeros((0, n)))
+        return 0.5 * float(r @ r) + rho * float(np.sum(np.abs(c))), r, J, c, C
+
+    m_x, r, J, c, C = merit(x)
+    evaluations += 1
+    message, converged = "iteration limit (%d) reached" % max_iter, False
+    for _ in range(max_iter):
+        A = J.T @ J
+        g = J.T @ r
+        D = np.diag(np.maximum(np.diag(A), 1e-12 * max(np.max(np.diag(A)), 1e-300)))
+        k = len(c)
+        while True:
+            K = np.zeros((n + k, n + k))
+            K[:n, :n] = A + mu * D
+            K[:n, n:] = C.T
+            K[n:, :n] = C
+            sol = np.linalg.lstsq(K, -np.concatenate([g, c]), rcond=None)[0]
+            dx, lam = sol[:n], sol[n:]
+            if k:
+                rho = max(rho, 2.0 * float(np.max(np.abs(lam))))
+                m_x = 0.5 * float(r @ r) + rho * float(np.sum(np.abs(c)))
+            trial = x + dx
+            if lower is not None:
+                trial = np.maximum(trial, lower)
+            m_t, r_t, J_t, c_t, C_t = merit(trial)
+            evaluations += 1
+            if np.isfinite(m_t) and m_t <= m_x:
+                break
+            mu *= 4.0
+            if mu > 1e12:  # no descent left at this point: a (local) minimum
+                return x, evaluations, True, "stopped: no further decrease of the merit"
+        step = float(np.max(np.abs(dx) / np.maximum(np.abs(x), 1.0)))
+        gain = m_x - m_t
+        x, m_x, r, J, c, C = trial, m_t, r_t, J_t, c_t, C_t
+        mu = max(mu / 3.0, 1e-12)
+        if step < xtol or gain <= 1e-15 * max(m_x, 1e-300):
+            message, converged = "converged (step %.1e)" % step, True
+            break
+    return x, evaluations, converged, message
