@@ -10,3 +10,4 @@ Public names (kept stable; other parts of the product and outside checks use the
 """
 
 from .errors import ElasticaError  # noqa: F401
+from .design import DesignResult, design  # noqa: F401

@@ -94,6 +94,10 @@ def _parameters(kind, N, alpha, beta, K, m, end_turns, L, psi0, psiN):
     beta = _number("beta", beta)
     if beta < 0:
         raise ElasticaError("beta must be non-negative, got %g" % beta)
+    if abs(math.sin(psi0) + math.sin(psiN)) > N - 1:
+        raise ElasticaError(
+            "impossible end angles for N = %d: the closing condition Σ sin Ψ_i = 0 needs "
+            "|sin Ψ₀ + sin Ψ_N| <= N − 1 (paper's frame, end on the x-axis)" % N)
     p = {"N": int(N), "alpha": alpha, "beta": beta, "L": L, "psi0": psi0, "psiN": psiN}
     if kind in ("turn_limited", "similarity_turn_limited"):
         if K is None:
