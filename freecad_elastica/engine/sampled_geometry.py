@@ -44,11 +44,14 @@ from .errors import ElasticaError
 from .inputs import chord_arclength, trapezoid_weights
 
 #: degree of the local polynomials
-DEGREE = 3
+DEGREE = 5
 #: smallest half-window (samples on each side)
 MIN_HALF = 3
-#: allowed curvature noise, as a fraction of the curvature scale
-KAPPA_NOISE_RATIO = 0.1
+#: half-window and degree of the unweighted fit whose residuals measure the noise
+NOISE_HALF = 4
+NOISE_DEGREE = 5
+#: Lepski's constant: allowed rms disagreement, in units of the predicted κ noise
+LEPSKI = 2.0
 #: growth factor of the half-window ladder
 LADDER_GROWTH = 1.4
 
@@ -116,17 +119,18 @@ def _spd_solve(A, B):
     return X
 
 
-def _local_fit(c, xy, m, weighted=True):
+def _local_fit(c, xy, m, degree=None, weighted=True):
     """Local polynomial fits around every sample.
 
-    Returns (coef, h, smoother): ``coef`` (n, p+1, 2) are the polynomial
-    coefficients in z = (c − c_i)/h_i, ``h`` the window scales and
-    ``smoother`` (n, p+1, w) the linear map from window data to ``coef``.
+    Returns (coef, h, row2, hat): ``coef`` (n, p+1, 2) are the polynomial
+    coefficients in z = (c − c_i)/h_i, ``h`` the window scales, ``row2`` the
+    Euclidean norm of the smoother row that gives coef₂ (its noise gain) and
+    ``hat`` the weight H_ii of sample i in its own fit.
     """
     n = len(c)
     idx = _windows(n, m)
     w = idx.shape[1]
-    p = min(DEGREE, w - 1)
+    p = min(DEGREE if degree is None else degree, w - 1)
     d = c[idx] - c[:, None]
     h = np.max(np.abs(d), axis=1)
     z = d / h[:, None]
@@ -139,9 +143,16 @@ def _local_fit(c, xy, m, weighted=True):
         wt = np.ones_like(z)
     VW = V * wt[..., None]
     VWt = np.transpose(VW, (0, 2, 1))
-    smoother = _spd_solve(VWt @ V, VWt)
-    coef = smoother @ xy[idx]
-    return coef, h, smoother, idx
+    ainv = _spd_solve(VWt @ V, np.broadcast_to(np.eye(p + 1), (n, p + 1, p + 1)))
+    coef = ainv @ (VWt @ xy[idx])
+    # smoother = ainv·VWᵀ: |row 2|² = (ainv·VWᵀVW·ainv)₂₂, H_ii = (ainv·VWᵀ)₀,centre
+    row2 = np.zeros(n)
+    if p >= 2:
+        a2 = ainv[:, 2, :]
+        row2 = np.sqrt(np.einsum("ni,nij,nj->n", a2, VWt @ VW, a2))
+    centre = np.arange(n) - idx[:, 0]
+    hat = np.einsum("ni,ni->n", ainv[:, 0, :], VW[np.arange(n), centre, :])
+    return coef, h, row2, hat
 
 
 def _derivatives(coef, h, zeta=0.0):
@@ -158,11 +169,9 @@ def _derivatives(coef, h, zeta=0.0):
 def estimate_noise(c, xy):
     """Noise std of the positions normal to the curve (robust, leave-one-out)."""
     n = len(c)
-    if n < 2 * MIN_HALF + 2:
+    if n < 2 * NOISE_HALF + 2:
         return 0.0
-    coef, h, smoother, idx = _local_fit(c, xy, MIN_HALF, weighted=False)
-    centre = np.argmax(idx == np.arange(n)[:, None], axis=1)
-    hat = smoother[np.arange(n), 0, centre]        # H_ii: weight of x_i in its own fit
+    coef, h, _, hat = _local_fit(c, xy, NOISE_HALF, NOISE_DEGREE, weighted=False)
     d1, _ = _derivatives(coef, h)
     normal = np.stack([-d1[:, 1], d1[:, 0]], axis=1)
     normal /= np.maximum(np.hypot(*normal.T), 1e-300)[:, None]
@@ -183,6 +192,31 @@ def _ladder(n):
     return out
 
 
+@dataclasses.dataclass
+class _Level:
+    """One local fit at half-window m, with the predicted noise of its curvature."""
+
+    m: int
+    coef: np.ndarray
+    h: np.ndarray
+    d1: np.ndarray
+    speed: np.ndarray
+    kappa: np.ndarray
+    kappa_sd: np.ndarray
+
+
+def _level(c, xy, m, noise):
+    coef, h, row2, _ = _local_fit(c, xy, m)
+    d1, d2 = _derivatives(coef, h)
+    speed = np.hypot(*d1.T)
+    if not np.all(speed > 0):
+        raise ElasticaError("the curve has a cusp or a repeated point: its tangent is undefined")
+    kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / speed ** 3
+    # κ noise ≈ (normal noise of x'') / speed², x'' = 2·coef₂/h²
+    gain = 2.0 * row2 / h ** 2
+    return _Level(m, coef, h, d1, speed, kappa, noise * gain / speed ** 2)
+
+
 def estimate_geometry(points, *, half_window=None):
     """Estimate arc length, tangents and curvature of the ordered sample ``points``.
 
@@ -198,23 +232,18 @@ def estimate_geometry(points, *, half_window=None):
         raise ElasticaError("the curve has zero length")
     noise = estimate_noise(c, xy)
     ladder = [int(half_window)] if half_window is not None else _ladder(n)
-    for m in ladder:
-        coef, h, smoother, idx = _local_fit(c, xy, m)
-        d1, d2 = _derivatives(coef, h)
-        speed = np.hypot(*d1.T)
-        if not np.all(speed > 0):
-            raise ElasticaError("the curve has a cusp or a repeated point: its tangent is undefined")
-        kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / speed ** 3
-        if half_window is not None or noise == 0.0:
+    levels = [_level(c, xy, ladder[0], noise)]
+    # Lepski's rule: widen while the wider estimate agrees with every narrower one
+    # within LEPSKI times the narrower one's noise (bias would show as disagreement);
+    # medians, because a few samples with a tiny fitted speed have huge κ noise
+    for m in ladder[1:]:
+        wider = _level(c, xy, m, noise)
+        if any(np.median(np.abs(wider.kappa - lv.kappa)) > LEPSKI * np.median(lv.kappa_sd)
+               for lv in levels):
             break
-        # predicted noise of κ: σ · |row of x''| / speed²
-        gain = 2.0 * np.sqrt(np.sum(smoother[:, 2, :] ** 2, axis=1)) / h ** 2 if coef.shape[1] > 2 \
-            else np.zeros(n)
-        kappa_noise = float(np.median(noise * gain / speed ** 2))
-        rms = float(np.sqrt(np.mean(kappa ** 2)))
-        scale = max(1.0 / c[-1], np.sqrt(max(rms ** 2 - kappa_noise ** 2, 0.0)))
-        if kappa_noise <= KAPPA_NOISE_RATIO * scale:
-            break
+        levels.append(wider)
+    lv = levels[-1]
+    coef, h, speed, d1 = lv.coef, lv.h, lv.speed, lv.d1
     # Simpson on each interval: speed at both ends and at the midpoint (mean of the two fits)
     dc = np.diff(c)
     fwd, _ = _derivatives(coef[:-1], h[:-1], zeta=0.5 * dc / h[:-1])
@@ -226,4 +255,4 @@ def estimate_geometry(points, *, half_window=None):
     theta = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
     return SampledGeometry(raw=xy, points=coef[:, 0, :].copy(), s=s,
                            weights=trapezoid_weights(s), tangent=tangent, theta=theta,
-                           curvature=kappa, noise=noise, half_window=int(m))
+                           curvature=lv.kappa, noise=noise, half_window=int(lv.m))
