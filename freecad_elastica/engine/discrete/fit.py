@@ -6,9 +6,11 @@ Pipeline:
    points, so an equal-link polyline is fitted vertex by vertex as it is);
 2. the §4.2 initializer (:mod:`.initializer`), run on the resampled polyline;
 3. SLSQP (the shared :func:`..slsqp.minimize`) over the shape (ω, q, k) alone, the
-   similarity (x0, y0, h, φ) projected out exactly (:mod:`.varpro`), from a few starts: the
-   initializer's and the initializer re-run with the modulus pinned on both sides of k = 1
-   and further out; the best feasible end point wins.
+   similarity (x0, y0, h, φ) projected out exactly (:mod:`.varpro`), in the well-scaled
+   variables of :class:`_Chart`.  Starts: the initializer's shape, the initializer re-run
+   with k pinned just below and above 1, and the turning scan of :mod:`.starts`.  Each start
+   gets a short polish (``POLISH_EVAL`` evaluations); the best ``RUNS`` are run to
+   convergence and the best feasible end point wins.
 
 Everything runs in a frame centred on the resampled polyline and scaled to unit length.
 Reported numbers (decisions): ``objective`` F = h·ℒ (ℒ of (4.1)), so that
@@ -31,20 +33,23 @@ from ..slsqp import minimize
 from .initializer import discrete_initial_guess, discrete_objective
 from .model import DiscreteElastica
 from .resample import resample_equal_chords
+from .starts import turning_scan
 from .varpro import Reduced
 
 #: moduli of the extra starts (the initializer re-run with k pinned)
-EXTRA_K = (0.5, 0.85, 0.97, 1.03, 1.3, 3.0)
-#: SLSQP runs from the best this many starts (by reduced objective)
-RUNS = 4
-#: shape bounds (ω, q, k): loose, only to keep SLSQP away from meaningless regions
-LOWER = np.array([-20.0, -1e4, 0.0])
-UPPER = np.array([20.0, 1e4, 1e3])
+EXTRA_K = (0.97, 1.03)
+#: full SLSQP runs from the best this many polished starts
+RUNS = 2
+#: evaluations of the short polish given to every start
+POLISH_EVAL = 60
+#: shapes kept from the turning scan
+SCAN_KEEP = 6
+#: bounds on the optimizer's variables (c·ℓ, c·q_mid, k) of :class:`_Chart`: loose, only to keep SLSQP sane
+LOWER = np.array([-1e4, -1e5, 0.0])
+UPPER = np.array([1e4, 1e5, 1e3])
 #: tolerance on the tangent constraints (radians) given to NLopt
 EQ_TOL = 1e-10
 MAX_EVAL = 600
-#: ℒ (unit-length frame) at which the fit is exact to rounding
-EXACT = 1e-26
 
 
 def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
@@ -69,26 +74,71 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
     red = Reduced(Gn, mode, tau0, dtau)
     init = discrete_initial_guess(G)
     starts = _starts(G, init)
-    runs, evaluations = [], 0
-    for s in starts[:RUNS]:
-        out = minimize(red.objective, s, eq=red.constraints if red.n_eq else None,
-                       n_eq=red.n_eq, lower=LOWER, upper=UPPER, eq_tol=EQ_TOL,
-                       max_eval=MAX_EVAL)
+    chart = _Chart(red)
+    evaluations = 0
+    # short polish of every start, then full runs from the best few
+    polished = []
+    for shape in starts:
+        out = _run(chart, red, shape, POLISH_EVAL)
         evaluations += out.evaluations
-        if np.isfinite(out.f):
-            runs.append(out)
-            if out.f <= EXACT and out.constraint_violation <= 100 * EQ_TOL:
-                break  # an exact fit (to rounding): no other start can do better
-    feasible = [r for r in runs if r.constraint_violation <= 100 * EQ_TOL]
-    if not (feasible or runs):
+        polished.append(out)
+    polished.sort(key=_rank)
+    runs = []
+    for out in polished[:RUNS]:
+        full = _run(chart, red, out.x, MAX_EVAL)
+        evaluations += full.evaluations
+        runs.append(full if _rank(full) <= _rank(out) else out)
+    runs = [r for r in runs if np.isfinite(r.f)]
+    if not runs:
         raise ElasticaError("the discrete fit found no usable elastica for this input")
-    best = min(feasible or runs, key=lambda r: r.f)
+    best = min(runs, key=_rank)
     return _result(best, red, G, centre, L, init, evaluations, fix_endpoints, fix_tangents,
                    tau0, dtau)
 
 
+class _Chart:
+    """The optimizer's variables x = (c·ℓ, c·q_mid, k) with c = √(1 + k²).
+
+    ℓ = (N−1)·ω is the elliptic span of the whole curve and q_mid = q + ℓ/2 its middle.
+    For k ≫ 1, Θ = am(k·u, 1/k) depends on k·u: c·ℓ ≈ kℓ is then the amplitude span,
+    which stays put while k runs along the valley towards the circle (k → ∞); for k ≪ 1,
+    c ≈ 1.  All three variables are O(1) — SLSQP's quasi-Newton model needs that.
+    """
+
+    def __init__(self, red):
+        self.red = red
+        self.m = red.N - 1
+
+    def to_s(self, x):
+        x = np.asarray(x, dtype=float)
+        c = math.sqrt(1.0 + x[2] ** 2)
+        ell, qmid = x[0] / c, x[1] / c
+        return np.array([ell / self.m, qmid - 0.5 * ell, x[2]])
+
+    def to_x(self, s):
+        c = math.sqrt(1.0 + s[2] ** 2)
+        ell = s[0] * self.m
+        return np.array([c * ell, c * (s[1] + 0.5 * ell), s[2]])
+
+    def ds_dx(self, x):
+        k = float(x[2])
+        c = math.sqrt(1.0 + k * k)
+        dc = k / c
+        dell = np.array([1.0 / c, 0.0, -x[0] * dc / c ** 2])
+        dqmid = np.array([0.0, 1.0 / c, -x[1] * dc / c ** 2])
+        return np.array([dell / self.m, dqmid - 0.5 * dell, [0.0, 0.0, 1.0]])
+
+    def objective(self, x):
+        f, g = self.red.objective(self.to_s(x))
+        return f, g @ self.ds_dx(x)
+
+    def constraints(self, x):
+        c, J = self.red.constraints(self.to_s(x))
+        return c, J @ self.ds_dx(x)
+
+
 def _starts(G, init):
-    """Shapes to start from, best reduced-objective first among the extras."""
+    """The initializer's shape, the initializer with k pinned, and the turning scan's."""
     shapes = [(init.omega, init.q, init.k)]
     for k in EXTRA_K:
         try:
@@ -96,19 +146,25 @@ def _starts(G, init):
         except ElasticaError:
             continue
         shapes.append((extra.omega, extra.q, extra.k))
-    shapes = [np.clip(np.array(s, dtype=float), LOWER, UPPER) for s in shapes]
-    # keep the initializer's own start first; order the rest by the free reduced objective
-    probe = Reduced(((G - G.mean(axis=0)) / 1.0) @ np.array([1.0, 1j]), "free")
-    rest = sorted(shapes[1:], key=lambda s: _safe_value(probe, s))
-    return [shapes[0]] + rest
+    links = np.diff(G, axis=0)
+    psi = np.unwrap(np.arctan2(links[:, 1], links[:, 0]))
+    shapes.extend(turning_scan(psi, keep=SCAN_KEEP))
+    return [np.array(s, dtype=float) for s in shapes]
 
 
-def _safe_value(red, s):
-    try:
-        v = red.objective(s)[0]
-    except (ElasticaError, FloatingPointError, ValueError, ZeroDivisionError):
-        return math.inf
-    return v if math.isfinite(v) else math.inf
+def _run(chart, red, shape, max_eval):
+    """One SLSQP run in the chart's variables from ``shape``; the outcome's x is a shape."""
+    out = minimize(chart.objective, chart.to_x(shape),
+                   eq=chart.constraints if red.n_eq else None, n_eq=red.n_eq,
+                   lower=LOWER, upper=UPPER, eq_tol=EQ_TOL, max_eval=max_eval)
+    out.x = chart.to_s(out.x)
+    return out
+
+
+def _rank(out):
+    """Feasible before infeasible, then by ℒ."""
+    f = out.f if np.isfinite(out.f) else math.inf
+    return (out.constraint_violation > 100 * EQ_TOL, f)
 
 
 def _result(best, red, G, centre, L, init, evaluations, fix_endpoints, fix_tangents,

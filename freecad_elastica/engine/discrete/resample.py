@@ -3,15 +3,18 @@
 The input is read as the polyline through its samples.  From γₙ the next point γₙ₊₁ is
 where the polyline, followed forward, first leaves the disc of radius h about γₙ (a circle
 / segment intersection, solved in closed form).  The chord h is the root of
-"after N − 1 chords we stand exactly on the curve's end", found by bracketing and
-bisection on the arc-length position of the last point; the last point is then the
+"after N − 1 chords we stand exactly on the curve's end", found by Brent's method on a
+gap function that is continuous through the root (see ``_march``); the last point is then the
 input's end point itself, and every chord equals h to rounding.
 
 Default N (decision): the input's own number of points, so a polyline that already has
 equal links is returned unchanged (to rounding), and any other sample keeps its density.
 """
 
+import math
+
 import numpy as np
+from scipy.optimize import brentq
 
 from ..errors import ElasticaError
 from ..inputs import chord_arclength, clean_points
@@ -28,35 +31,49 @@ def has_equal_links(points, rtol=EQUAL_LINK_RTOL):
     return bool(len(d) > 0 and d.max() - d.min() <= rtol * d.mean())
 
 
-def _march(pts, s, h, count):
-    """Up to ``count`` chord steps of length h; returns the points and the arc position of the last.
+def _exit_vertex(pts, start, p, h2):
+    """First index j >= start with |pts[j] − p|² >= h2, or len(pts) if none (chunked search)."""
+    n = len(pts)
+    width = 32
+    j = start
+    while j < n:
+        stop = min(n, j + width)
+        d = pts[j:stop] - p
+        hit = np.flatnonzero(np.einsum("ij,ij->i", d, d) >= h2)
+        if hit.size:
+            return j + int(hit[0])
+        j, width = stop, 2 * width
+    return n
 
-    The position is +inf-like (past the end) if the polyline ends inside a disc.
+
+def _march(pts, s, h, count):
+    """Up to ``count`` chord steps of length h from pts[0].
+
+    Returns (points, gap): gap < 0 is how far (in arc length) the last point stops short
+    of the end; gap > 0, when the polyline ran out first, is the chord length left over,
+    (steps missing)·h − |end − last point|.  gap is continuous through 0, the sought h.
     """
     out = [pts[0]]
     seg, p, pos = 0, pts[0], 0.0
     n_seg = len(pts) - 1
     h2 = h * h
-    for _ in range(count):
-        j = seg
-        # first vertex after p that is at least h away: the exit segment ends there
-        while j < n_seg and np.dot(pts[j + 1] - p, pts[j + 1] - p) < h2:
-            j += 1
+    for done in range(count):
+        # the polyline leaves the disc about p on the segment ending at the first far vertex
+        j = _exit_vertex(pts, seg + 1, p, h2) - 1
         if j == n_seg:
-            return np.array(out), s[-1] + h * (count - len(out) + 2)
+            return np.array(out), (count - done) * h - float(np.hypot(*(pts[-1] - p)))
         a, d = pts[j], pts[j + 1] - pts[j]
         w = a - p
         dd, wd, ww = np.dot(d, d), np.dot(w, d), np.dot(w, w) - h2
-        # larger root of dd t² + 2 wd t + ww = 0 (ww <= 0 when a is inside the disc)
-        disc = max(wd * wd - dd * ww, 0.0)
-        root = np.sqrt(disc)
+        # larger root of dd t² + 2 wd t + ww = 0 (ww <= 0: a is inside the disc)
+        root = math.sqrt(max(wd * wd - dd * ww, 0.0))
         t = (-wd + root) / dd if wd <= 0.0 else -ww / (wd + root)
         t = min(max(t, 0.0), 1.0)
         p = a + t * d
         seg = j
         pos = s[j] + t * (s[j + 1] - s[j])
         out.append(p)
-    return np.array(out), pos
+    return np.array(out), pos - s[-1]
 
 
 def resample_equal_chords(points, N=None):
@@ -78,34 +95,19 @@ def resample_equal_chords(points, N=None):
     steps = N - 1
 
     def gap(h):
-        got, pos = _march(pts, s, h, steps)
-        return pos - L, got
+        return _march(pts, s, h, steps)[1]
 
-    hi = L / steps  # every chord advances at least h in arc length: gap >= 0
+    hi = L / steps  # every chord advances at least h in arc length: gap(hi) >= 0
     lo = hi
-    g_lo, _ = gap(lo)
     for _ in range(200):
         lo *= 0.5
-        g_lo, _ = gap(lo)
-        if g_lo < 0.0:
+        if gap(lo) < 0.0:
             break
     else:
         raise ElasticaError("could not place %d equal chords on the curve" % N)
-    g_hi, _ = gap(hi)
-    if g_hi == 0.0:
-        h = hi
-    else:
-        # bisect down to adjacent floats, keeping gap(lo) < 0 <= gap(hi)
-        while True:
-            mid = 0.5 * (lo + hi)
-            if mid <= lo or mid >= hi:
-                break
-            if gap(mid)[0] < 0.0:
-                lo = mid
-            else:
-                hi = mid
-        h = lo
-    _, got = gap(h)
+    h = hi if gap(hi) == 0.0 else brentq(gap, lo, hi, xtol=1e-300, rtol=4 * np.finfo(float).eps,
+                                        maxiter=200)
+    got, _ = _march(pts, s, h, steps)
     got = got[:N].copy()
     if len(got) < N:
         got = np.vstack([got, pts[-1]])
