@@ -1,0 +1,1 @@
+"""Command-line interface: ``python -m freecad_elastica {fit,demo,design} ...``."""

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Install what is needed (tools/setup.sh), then run every test: the engine and headless
+# FreeCAD suites with pytest under /usr/bin/python3, and the GUI test under xvfb-run.
+# Fails when any suite fails or when pytest collects no test (exit code 5).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+bash tools/setup.sh || exit 1
+export PYTHONDONTWRITEBYTECODE=1
+export QTWEBENGINE_DISABLE_SANDBOX=1
+mkdir -p test-output
+
+status=0
+run_pytest() {  # name, pytest arguments...
+  local name=$1; shift
+  echo "=== $name"
+  /usr/bin/python3 -m pytest -q -p no:cacheprovider "$@"
+  local rc=$?
+  if [ $rc -eq 5 ]; then echo "$name: pytest collected no tests — failing"; rc=1; fi
+  [ $rc -eq 0 ] || { echo "$name: FAILED (exit $rc)"; status=1; }
+}
+
+run_pytest "engine tests" tests/engine
+if [ -d tests/freecad ]; then
+  run_pytest "headless FreeCAD tests" tests/freecad
+fi
+if [ -f tests/gui/run_gui_tests.sh ]; then
+  echo "=== GUI tests (xvfb-run)"
+  bash tests/gui/run_gui_tests.sh || { echo "GUI tests: FAILED"; status=1; }
+fi
+exit $status
