@@ -85,9 +85,12 @@ def selection_edges(obj, subnames=()):
         if not name.startswith("Edge"):
             raise FitInputError("%s.%s is not an edge: select edges only" % (_label(obj), name))
         try:
-            edges.append(Part.getShape(obj, name, needSubElement=True))
+            edge = Part.getShape(obj, name, needSubElement=True)
         except Exception:  # FreeCAD raises several types for a bad name
-            raise FitInputError("%s has no %s" % (_label(obj), name)) from None
+            edge = None
+        if edge is None or edge.isNull() or edge.ShapeType != "Edge":
+            raise FitInputError("%s has no %s" % (_label(obj), name))
+        edges.append(edge)
     return edges, tuple(edge_names)
 
 

@@ -6,7 +6,9 @@ nothing from the proxy; the last fit is also kept in memory (``self.fit``) for
 the curvature comb, and rebuilt on the next recompute.
 
 Result conventions: values are in the source's plane coordinates (the
-sketch's own coordinates for a sketch), mm and radians.  ``k`` = -1 marks a
+sketch's own coordinates for a sketch), mm and radians.  A continuous fit
+fills k, s0, ell, S, phi, x0, y0; a discrete one (Kind "discrete") fills
+x0, y0, h, phi, z, q, k; the others are 0.  ``k`` = -1 marks a
 circular arc (k = inf, ``Kind`` = "arc"); after a failed fit ``Kind`` is
 "failed", ``Status`` holds the reason, the numbers are 0 and the Shape is
 empty — never inf or NaN.
@@ -41,11 +43,14 @@ RESULTS = (
     ("App::PropertyFloat", "phi", "Rotation angle (rad)"),
     ("App::PropertyFloat", "x0", "Translation x (mm, source plane)"),
     ("App::PropertyFloat", "y0", "Translation y (mm, source plane)"),
+    ("App::PropertyFloat", "h", "Discrete model: link length (mm); 0 for a continuous fit"),
+    ("App::PropertyFloat", "z", "Discrete model: elliptic step per unit length; 0 otherwise"),
+    ("App::PropertyFloat", "q", "Discrete model: elliptic phase; 0 otherwise"),
     ("App::PropertyFloat", "Length", "Arc length of the fitted curve (mm)"),
-    ("App::PropertyFloat", "R1", "Residual R1 of the fit"),
-    ("App::PropertyFloat", "R2", "Residual R2 of the fit"),
-    ("App::PropertyFloat", "R3", "Residual R3 of the fit"),
-    ("App::PropertyFloat", "R4", "Residual R4 of the fit"),
+    ("App::PropertyFloat", "R1", "Residual R1 of the initial guess"),
+    ("App::PropertyFloat", "R2", "Residual R2 of the initial guess"),
+    ("App::PropertyFloat", "R3", "Residual R3 of the initial guess"),
+    ("App::PropertyFloat", "R4", "Normalised L2 distance R4 of the fitted curve"),
     ("App::PropertyFloat", "Deviation", "Largest distance (mm) of the Shape from the fitted curve"),
     ("App::PropertyFloat", "FitDistance", "Largest distance (mm) of the samples from the fitted curve"),
     ("App::PropertyInteger", "Iterations", "Iterations the optimiser used"),

@@ -57,12 +57,23 @@ def options(**given):
     return opts
 
 
+def _engine_function(name, module):
+    """engine.<name>, or the submodule's while the package does not export it yet."""
+    func = getattr(engine, name, None)
+    if func is None:
+        import importlib
+        func = getattr(importlib.import_module(module, __package__), name)
+    return func
+
+
 def run_engine(points, opts):
     """Call the engine's fit for ``opts['model']`` on (n, 2) ``points``."""
     kw = {"fix_endpoints": opts["fix_endpoints"], "fix_tangents": opts["fix_tangents"]}
     if opts["model"] == "discrete":
-        return engine.fit_discrete(points, opts["segments"] or None, **kw)
-    return engine.fit(points, max_iter=opts["max_iter"] or None, **kw)
+        fit_discrete = _engine_function("fit_discrete", "..engine.discrete.fit")
+        return fit_discrete(points, opts["segments"] or None, **kw)
+    fit = _engine_function("fit", "..engine.fit")
+    return fit(points, max_iter=opts["max_iter"] or None, **kw)
 
 
 class PlanarFit:
@@ -132,26 +143,31 @@ def result_values(result, deviation):
     """Dict of plain finite numbers: the seven parameters, length, residuals, ...
 
     Conventions: a circular arc (``k`` = inf) is stored with ``k`` = ARC_K and
-    ``Kind`` = "arc"; a discrete fit stores its rotation in ``phi``, its
-    start vertex in ``x0``, ``y0`` and its total length in ``ell``/``Length``
-    as far as the engine provides them; missing values are 0.
+    ``Kind`` = "arc".  A continuous fit fills k, s0, ell, S, phi, x0, y0 and
+    leaves h, z, q at 0; a discrete fit (Kind "discrete") fills its own seven
+    x0, y0, h, phi, z, q, k and leaves s0, ell, S at 0.  R1-R3 are the
+    initializer's residuals, R4 that of the fitted curve.
     """
     el = result.elastica
     kind = str(getattr(el, "kind", "elastica"))
     k = getattr(el, "k", 0.0)
     k = ARC_K if (k is not None and math.isinf(float(k))) else _finite(k or 0.0)
     res = getattr(result, "residuals", None) or {}
+    length = getattr(result, "length", 0.0) or getattr(el, "length", 0.0)
+    if callable(length):  # the discrete model's length(N)
+        length = length(len(result.points))
     vals = {
         "Kind": kind, "k": k,
-        "Length": _finite(getattr(el, "length", 0.0)),
+        "Length": _finite(length),
         "Deviation": _finite(deviation),
         "FitDistance": _finite(getattr(result, "max_distance", 0.0)),
         "Iterations": int(getattr(result, "iterations", 0) or 0),
         "Converged": bool(getattr(result, "converged", False)),
         "Message": str(getattr(result, "message", "")),
     }
-    for name in ("s0", "ell", "S", "phi", "x0", "y0"):
+    for name in ("s0", "ell", "S", "phi", "x0", "y0", "h", "z", "q"):
         vals[name] = _finite(getattr(el, name, 0.0) or 0.0)
-    for name in ("R1", "R2", "R3", "R4"):
-        vals[name] = _finite(res.get(name, getattr(result, name, 0.0)) or 0.0)
+    for name in ("R1", "R2", "R3"):
+        vals[name] = _finite(res.get(name, 0.0) or 0.0)
+    vals["R4"] = _finite(getattr(result, "R4", res.get("R4", 0.0)) or 0.0)
     return vals

@@ -1,0 +1,1 @@
+"""Headless FreeCAD-side tests (``/usr/bin/python3 -m pytest tests/freecad``)."""

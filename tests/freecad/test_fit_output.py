@@ -1,0 +1,133 @@
+"""Fitting each kind of input and writing the output sketch.
+
+Every written B-spline is checked against the engine's own elastica for the
+same samples (independent distance, see support.py), and the source against
+its state before the fit.
+"""
+
+import math
+
+import numpy as np
+
+import freecad_elastica
+from freecad_elastica import engine
+from freecad_elastica.app import edges_in
+
+from .support import (App, Part, V, DocTestCase, S_BEZIER, bezier_bspline, bezier_sketch,
+                      chain_sketch, distance_curve_elastica, sketch_state, tilted)
+
+
+def reference(source, subnames=(), samples=100, **kw):
+    """The engine's continuous fit of the same samples, called directly."""
+    curve = edges_in.planar_curve(source, subnames, samples)
+    return engine.fit(curve.points, **kw), curve.placement
+
+
+class TestFitSketch(DocTestCase):
+    def check_sketch_output(self, source, subnames=(), tol=1e-3, **kw):
+        before = sketch_state(source)
+        out = freecad_elastica.fit_sketch(source, edges=list(subnames), tolerance=tol, **kw)
+        self.assertEqual(out.TypeId, "Sketcher::SketchObject")
+        self.assertIsNot(out, source)
+        ref, placement = reference(source, subnames, **{k: v for k, v in kw.items()
+                                                       if k.startswith("fix_")})
+        np.testing.assert_allclose(out.Placement.toMatrix().A, placement.toMatrix().A, atol=1e-12)
+        splines = [g for g in out.Geometry if isinstance(g, Part.BSplineCurve)]
+        self.assertEqual(len(splines), 1)
+        edge = splines[0].toShape()
+        edge.Placement = out.Placement
+        self.assertLessEqual(distance_curve_elastica(edge, ref, out.Placement), tol)
+        self.assertEqual(sketch_state(source), before)
+        return out, ref
+
+    def test_bezier_sketch(self):
+        sk = bezier_sketch(self.doc, placement=tilted())
+        self.check_sketch_output(sk)
+
+    def test_s_bezier_with_tighter_tolerance(self):
+        sk = bezier_sketch(self.doc, S_BEZIER)
+        self.check_sketch_output(sk, tol=1e-4)
+
+    def test_bspline_sketch(self):
+        sk = self.doc.addObject("Sketcher::SketchObject", "Spline")
+        bs = Part.BSplineCurve()
+        bs.interpolate([V(0, 0, 0), V(20, 15, 0), V(50, 22, 0), V(80, 12, 0), V(100, -5, 0)])
+        sk.addGeometry(bs, False)
+        self.doc.recompute()
+        self.check_sketch_output(sk)
+
+    def test_line_is_fitted_straight(self):
+        sk = self.doc.addObject("Sketcher::SketchObject", "Line")
+        sk.addGeometry(Part.LineSegment(V(5, 5, 0), V(65, 35, 0)), False)
+        self.doc.recompute()
+        out, ref = self.check_sketch_output(sk)
+        curve = [g for g in out.Geometry if isinstance(g, Part.BSplineCurve)][0]
+        for t in np.linspace(curve.FirstParameter, curve.LastParameter, 50):
+            p = curve.value(t)
+            # distance from the line y = 5 + (x - 5) / 2
+            self.assertLess(abs(p.y - 5 - (p.x - 5) / 2) / math.hypot(1, 0.5), 1e-3)
+
+    def test_arc(self):
+        sk = self.doc.addObject("Sketcher::SketchObject", "Arc")
+        sk.addGeometry(Part.ArcOfCircle(Part.Circle(V(0, 0, 0), V(0, 0, 1), 40), 0.3, 2.2), False)
+        self.doc.recompute()
+        out, _ = self.check_sketch_output(sk)
+        curve = [g for g in out.Geometry if isinstance(g, Part.BSplineCurve)][0]
+        radii = [curve.value(t).Length for t in np.linspace(curve.FirstParameter,
+                                                           curve.LastParameter, 40)]
+        self.assertLess(max(abs(r - 40) for r in radii), 2e-3)
+
+    def test_chain_of_edges(self):
+        sk = chain_sketch(self.doc, tilted())
+        self.check_sketch_output(sk)
+
+    def test_constraints_and_forms(self):
+        sk = bezier_sketch(self.doc)
+        out, ref = self.check_sketch_output(sk, fix_endpoints=True, output="both",
+                                            construction=True)
+        lines = [g for g in out.Geometry if isinstance(g, Part.LineSegment)]
+        self.assertEqual(len(lines), len(ref.points) - 1)
+        np.testing.assert_allclose([(l.StartPoint.x, l.StartPoint.y) for l in lines],
+                                   ref.points[:-1], atol=1e-9)
+        self.assertTrue(all(out.getConstruction(i) for i in range(out.GeometryCount)))
+        # the end points are kept
+        spline = [g for g in out.Geometry if isinstance(g, Part.BSplineCurve)][0]
+        ends = sorted([(round(p.x, 6), round(p.y, 6)) for p in (spline.StartPoint, spline.EndPoint)])
+        self.assertEqual(ends, [(0.0, 0.0), (100.0, 0.0)])
+
+
+class TestFitEdge(DocTestCase):
+    def test_part_edge_no_document_change(self):
+        edge = bezier_bspline(S_BEZIER).toShape()
+        edge.Placement = App.Placement(V(0, 0, 20), App.Rotation(V(0, 1, 0), 50))
+        names = [o.Name for o in self.doc.Objects]
+        fit = freecad_elastica.fit_edge(edge, samples=80)
+        result, curve = fit
+        self.assertEqual([o.Name for o in self.doc.Objects], names)
+        self.assertLessEqual(fit.deviation, 1e-3)
+        self.assertLessEqual(distance_curve_elastica(curve.toShape(), result, fit.placement), 1e-3)
+        # the fit lies in the edge's plane
+        normal = fit.placement.Rotation.multVec(V(0, 0, 1))
+        for p in curve.toShape().discretize(30):
+            self.assertLess(abs((p - edge.Vertexes[0].Point).dot(normal)), 1e-6)
+
+
+class TestDiscrete(DocTestCase):
+    def test_discrete_polyline_is_the_engine_polyline(self):
+        sk = bezier_sketch(self.doc, placement=tilted())
+        before = sketch_state(sk)
+        out = freecad_elastica.fit_sketch(sk, model="discrete", samples=40, output="both")
+        curve = edges_in.planar_curve(sk, (), 40)
+        ref = engine.fit_discrete(curve.points) if hasattr(engine, "fit_discrete") else \
+            __import__("freecad_elastica.engine.discrete.fit", fromlist=["x"]).fit_discrete(curve.points)
+        lines = [g for g in out.Geometry if isinstance(g, Part.LineSegment)]
+        verts = np.array([(l.StartPoint.x, l.StartPoint.y) for l in lines]
+                         + [(lines[-1].EndPoint.x, lines[-1].EndPoint.y)])
+        np.testing.assert_allclose(verts, ref.points, atol=1e-7)
+        links = np.hypot(*np.diff(verts, axis=0).T)
+        np.testing.assert_allclose(links, ref.elastica.h, rtol=1e-9)  # equal links
+        spline = [g for g in out.Geometry if isinstance(g, Part.BSplineCurve)][0]
+        for p in verts:  # the smooth form passes through every vertex
+            q = V(p[0], p[1], 0)
+            self.assertLess(spline.value(spline.parameter(q)).distanceToPoint(q), 1e-7)
+        self.assertEqual(sketch_state(sk), before)
