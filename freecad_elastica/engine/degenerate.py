@@ -6,21 +6,25 @@ line) or gives λ = 0 (a circle), S = λ^(-1/2) is infinite and (3.8)
 divides by zero, so the initializer detects these cases first and fits them
 directly.
 
-Both fits are least squares in the sense of §4: they minimize
-F = ½ Σ w_i |γ(τ_i) − x_i|² with the sample's chord parameters τ_i = s_i/L
-and trapezoid weights w_i (``objective.Sample``), γ traversed from the first
-input point.
+Both fits are least squares in the sense of §4, F = ½ Σ w_i |γ(τ_i) − x_i|²
+with trapezoid weights w_i in arc length (``objective.Sample``), and both
+curves are traversed from the first input point.
 
-* ``fit_line``: γ(τ) = p + τ·d is linear in (p, d), so F is minimized
-  exactly by one weighted linear regression.  Returned as the k = 0
+* ``fit_line``: γ(τ) = p + τ·d with the chord parameters τ_i = s_i/L is
+  linear in (p, d), so F is minimized exactly by one weighted regression
+  (on a straight sample chord fractions are exact arc fractions).  Returned as the k = 0
   elastica (ζ_0(s) = (s, 0)) with s₀ = 0, ℓ = 1, S = |d|.
-* ``fit_circle_arc``: γ(τ) = c + r(cos(ψ₀ + ωτ), sin(ψ₀ + ωτ)).  Start
-  from the algebraic (Kåsa) circle through the sample, which is exact on
-  exact arcs, fit ψ₀ + ωτ to the unwrapped polar angles, then take
-  Gauss–Newton steps on F (accepted only when F decreases).
+* ``fit_circle_arc``: the circle minimizes ½ Σ w_i (|x_i − c| − r)², the
+  §4 objective after parameter correction (each sample matched to its foot
+  point); Gauss–Newton from the algebraic (Kåsa) circle, which is already
+  exact on exact arcs.  The arc runs from the foot point of the first
+  sample to that of the last.  Decision: F with the chord parameters τ_i
+  themselves is *not* used for the arc, because on nonuniformly sampled
+  exact arcs chord fractions differ from arc fractions by O(h²), so its
+  minimizer is not the input arc (measured 3e-5 relative at 150 samples);
+  the fitter's own parameter correction settles that last step.
 """
 
-import dataclasses
 import math
 
 import numpy as np
@@ -33,7 +37,7 @@ from .objective import Sample
 
 #: relative distance (of L) below which a sample counts as exactly straight / circular
 EXACT_RTOL = 1e-9
-#: Gauss–Newton steps of the arc fit
+#: Gauss–Newton steps of the circle fit at most
 ARC_STEPS = 8
 
 
@@ -54,18 +58,6 @@ def _line_from_sample(sample):
     return Elastica(0.0, 0.0, 1.0, speed, math.atan2(d[1], d[0]), p[0], p[1])
 
 
-@dataclasses.dataclass
-class _ArcParams:
-    centre: np.ndarray
-    radius: float
-    psi0: float
-    omega: float
-
-    def points(self, tau):
-        ang = self.psi0 + self.omega * tau
-        return self.centre + self.radius * np.stack([np.cos(ang), np.sin(ang)], axis=1)
-
-
 def _kasa(sample):
     """Algebraic circle: minimize Σ w (x² + y² + Dx + Ey + F)²; None when straight."""
     x, y = sample.points.T
@@ -79,56 +71,37 @@ def _kasa(sample):
     return np.array([-0.5 * D, -0.5 * E]), math.sqrt(r2)
 
 
-def _arc_start(sample):
-    kasa = _kasa(sample)
-    if kasa is None:
+def _radial_F(centre, radius, sample):
+    rho = np.hypot(*(sample.points - centre).T) - radius
+    return 0.5 * float(np.dot(sample.weights, rho * rho))
+
+
+def _geometric_circle(sample):
+    """Minimize ½ Σ w (|x − c| − r)² by Gauss–Newton from Kåsa's circle (descents only)."""
+    start = _kasa(sample)
+    if start is None:
         return None
-    centre, radius = kasa
-    rel = sample.points - centre
-    psi = np.unwrap(np.arctan2(rel[:, 1], rel[:, 0]))
+    centre, radius = start
     w = np.sqrt(sample.weights)
-    A = np.stack([np.ones_like(sample.tau), sample.tau], axis=1) * w[:, None]
-    psi0, omega = np.linalg.lstsq(A, psi * w, rcond=None)[0]
-    return _ArcParams(centre, radius, float(psi0), float(omega))
-
-
-def _arc_F(arc, sample):
-    d = arc.points(sample.tau) - sample.points
-    return 0.5 * float(np.dot(sample.weights, np.einsum("ij,ij->i", d, d)))
-
-
-def _gauss_newton(arc, sample):
-    """Refine (c, r, ψ₀, ω) on F by plain Gauss–Newton, keeping only descents."""
-    w = np.sqrt(sample.weights)
-    F = _arc_F(arc, sample)
+    F = _radial_F(centre, radius, sample)
     for _ in range(ARC_STEPS):
-        ang = arc.psi0 + arc.omega * sample.tau
-        cs, sn = np.cos(ang), np.sin(ang)
-        res = (arc.points(sample.tau) - sample.points) * w[:, None]
-        J = np.zeros((len(ang), 2, 5))
-        J[:, 0, 0] = 1.0
-        J[:, 1, 1] = 1.0
-        J[:, :, 2] = np.stack([cs, sn], axis=1)
-        J[:, :, 3] = arc.radius * np.stack([-sn, cs], axis=1)
-        J[:, :, 4] = J[:, :, 3] * sample.tau[:, None]
-        J *= w[:, None, None]
-        step = np.linalg.lstsq(J.reshape(-1, 5), -res.reshape(-1), rcond=None)[0]
-        trial = _ArcParams(arc.centre + step[:2], arc.radius + step[2],
-                           arc.psi0 + step[3], arc.omega + step[4])
-        if not trial.radius > 0:
+        rel = sample.points - centre
+        dist = np.hypot(*rel.T)
+        J = np.column_stack([-rel / dist[:, None], -np.ones_like(dist)]) * w[:, None]
+        step = np.linalg.lstsq(J, -(dist - radius) * w, rcond=None)[0]
+        c2, r2 = centre + step[:2], radius + step[2]
+        F2 = _radial_F(c2, r2, sample) if r2 > 0 else math.inf
+        if not F2 < F:
             break
-        Ft = _arc_F(trial, sample)
-        if not Ft < F:
+        gain = F - F2
+        centre, radius, F = c2, r2, F2
+        if gain <= 1e-15 * max(F, 1e-300):
             break
-        improved = F - Ft
-        arc, F = trial, Ft
-        if improved <= 1e-15 * max(F, 1e-300):
-            break
-    return arc
+    return centre, radius
 
 
 def fit_circle_arc(points):
-    """The circular arc minimizing F of §4, as a ``CircularArc``.
+    """The least-squares circular arc through ``points``, as a ``CircularArc``.
 
     Raises ``ElasticaError`` when the sample is straight (no finite circle).
     """
@@ -140,16 +113,21 @@ def fit_circle_arc(points):
 
 
 def _arc_from_sample(sample):
-    start = _arc_start(sample)
-    if start is None or not start.radius < 1e12 * sample.length:
+    if _straightness(sample) <= EXACT_RTOL * sample.length:
         return None
-    arc = _gauss_newton(start, sample)
-    if arc.omega == 0.0:
+    circle = _geometric_circle(sample)
+    if circle is None or not circle[1] < 1e12 * sample.length:
         return None
-    p0 = arc.points(np.zeros(1))[0]
-    side = math.copysign(1.0, arc.omega)
-    start_angle = arc.psi0 + side * 0.5 * math.pi
-    return CircularArc.through(p0, start_angle, side / arc.radius, arc.radius * abs(arc.omega))
+    centre, radius = circle
+    rel = sample.points - centre
+    psi = np.unwrap(np.arctan2(rel[:, 1], rel[:, 0]))
+    omega = float(psi[-1] - psi[0])
+    if omega == 0.0:
+        return None
+    side = math.copysign(1.0, omega)
+    p0 = centre + radius * np.array([math.cos(psi[0]), math.sin(psi[0])])
+    return CircularArc.through(p0, psi[0] + side * 0.5 * math.pi, side / radius,
+                               radius * abs(omega))
 
 
 def max_distance(curve, sample):
