@@ -146,6 +146,10 @@ def detect_degenerate(sample):
     tol = EXACT_RTOL * sample.length
     if _straightness(sample) <= tol:
         return _line_from_sample(sample)
+    kasa = _kasa(sample)
+    # Kåsa's algebraic circle is exact on exact arcs: far from it means no arc
+    if kasa is None or np.max(np.abs(np.hypot(*(sample.points - kasa[0]).T) - kasa[1])) > 1e3 * tol:
+        return None
     arc = _arc_from_sample(sample)
     if arc is not None and _circle_gap(arc, sample) <= tol:
         return arc
