@@ -199,9 +199,9 @@ class FitTaskPanel:
 
     def record_macro(self, choice, opts):
         """Macro lines that redo what OK did (recorded, not run again)."""
-        record = getattr(Gui, "doCommandSkip", None)
-        if record is None:
-            return
+        # FreeCAD 1.0 records without running again; 0.20 lacks doCommandSkip, so
+        # there the equivalent console lines go to the report view's log
+        record = getattr(Gui, "doCommandSkip", None) or (lambda line: App.Console.PrintLog(line + "\n"))
         src = "App.getDocument(%r).getObject(%r)" % (self.source.Document.Name, self.source.Name)
         args = ", ".join("%s=%r" % (k, opts[k]) for k in sorted(opts) if opts[k] != fitting.DEFAULTS[k])
         args = (", " + args) if args else ""

@@ -9,6 +9,7 @@ import FreeCADGui as Gui
 from ..app import comb
 from . import coin_lines, resources
 
+FIT_COLOR = (0.1, 0.4, 0.85)
 COMB_COLOR = (0.85, 0.4, 0.1)
 SOURCE_COMB_COLOR = (0.45, 0.45, 0.45)
 
@@ -32,9 +33,13 @@ class ViewProviderElasticaFit:
     def __init__(self, vobj):
         vobj.Proxy = self
         ensure_properties(vobj)
+        # stand apart from the source and output sketches drawn on the same path
+        vobj.LineColor = FIT_COLOR
+        vobj.LineWidth = 3.0
 
     def attach(self, vobj):
         from pivy import coin
+        ensure_properties(vobj)
         self.Object = vobj.Object
         self.comb_root = coin.SoSeparator()
         vobj.RootNode.addChild(self.comb_root)  # under the object's placement

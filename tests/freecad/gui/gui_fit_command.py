@@ -1,0 +1,166 @@
+"""GUI test, run inside FreeCAD under xvfb-run by tests/freecad/gui/run.sh.
+
+Starts from FreeCAD as the user has it (the add-on installed in a fresh user
+Mod folder), activates the workbench, selects a sketch, runs Fit Elastica
+through its command, accepts the task panel with its OK button, checks the new
+objects and their geometry, then saves a screenshot.  Writes result.json and
+exits with 0 only when every check passed.
+"""
+
+import json
+import os
+import sys
+import traceback
+
+import FreeCAD as App
+import FreeCADGui as Gui
+
+ROOT = os.environ["ELASTICA_ROOT"]
+OUT = os.environ.get("ELASTICA_TEST_OUTPUT") or os.path.join(ROOT, "test-output", "gui")
+sys.path.insert(0, ROOT)
+checks = []
+
+
+def check(name, ok, detail=""):
+    checks.append({"check": name, "ok": bool(ok), "detail": str(detail)})
+    App.Console.PrintMessage("GUI-TEST %s %s %s\n" % ("PASS" if ok else "FAIL", name, detail))
+
+
+def settle(n=5):
+    for _ in range(n):
+        Gui.updateGui()
+
+
+def panel_widgets():
+    from PySide import QtGui
+    mw = Gui.getMainWindow()
+    forms = [w for w in mw.findChildren(QtGui.QWidget, "ElasticaFitPanel") if w.isVisible()]
+    boxes = [b for b in mw.findChildren(QtGui.QDialogButtonBox) if b.isVisible()
+             and b.button(QtGui.QDialogButtonBox.Ok) is not None]
+    return (forms[0] if forms else None), (boxes[0] if boxes else None)
+
+
+def press(box, which):
+    from PySide import QtGui
+    box.button(getattr(QtGui.QDialogButtonBox, which)).click()
+    settle()
+
+
+def main():
+    from tests.freecad import support
+    from freecad_elastica.app import edges_in
+    from freecad_elastica import engine
+
+    check("workbench listed", "ElasticaWorkbench" in Gui.listWorkbenches())
+    Gui.activateWorkbench("ElasticaWorkbench")
+    settle()
+    check("workbench active", Gui.activeWorkbench().name() == "ElasticaWorkbench")
+    doc = App.newDocument("GuiFit")
+    doc.UndoMode = 1
+    sk = support.bezier_sketch(doc, placement=support.tilted())
+    box = doc.addObject("Part::Box", "Box")
+    doc.recompute()
+    before = support.sketch_state(sk)
+    cmd = Gui.Command.get("Elastica_FitElastica")
+    Gui.Selection.clearSelection()
+    settle()
+    check("inactive without selection", not cmd.isActive())
+    Gui.Selection.addSelection(box)
+    settle()
+    check("inactive for a solid", not cmd.isActive())
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(sk)
+    settle()
+    check("active for a sketch", cmd.isActive())
+
+    undo = doc.UndoCount
+    names = set(o.Name for o in doc.Objects)
+    Gui.runCommand("Elastica_FitElastica")
+    settle()
+    form, buttons = panel_widgets()
+    check("task panel open", form is not None and buttons is not None)
+    text = form.findChild(__import__("PySide").QtGui.QLabel, "resultsLabel").text()
+    check("panel shows deviation and residuals", "B-spline deviation" in text and "R4" in text, text[:80])
+    form.findChild(__import__("PySide").QtGui.QCheckBox, "showCombBox").setChecked(True)
+    settle()
+    press(buttons, "Ok")
+    check("panel closed", panel_widgets()[0] is None)
+    new = [doc.getObject(n) for n in set(o.Name for o in doc.Objects) - names]
+    sketches = [o for o in new if o.TypeId == "Sketcher::SketchObject"]
+    fits = [o for o in new if getattr(getattr(o, "Proxy", None), "__class__", type).__name__ == "ElasticaFit"]
+    check("one sketch and one ElasticaFit", len(sketches) == 1 and len(fits) == 1, [o.Name for o in new])
+    check("one undo step", doc.UndoCount == undo + 1, doc.UndoCount - undo)
+    check("source unchanged", support.sketch_state(sk) == before)
+    curve = edges_in.planar_curve(sk, (), 100)
+    ref = engine.fit(curve.points)
+    out = sketches[0]
+    spline = [g for g in out.Geometry if g.TypeId == "Part::GeomBSplineCurve"][0].toShape()
+    spline.Placement = out.Placement
+    d = support.distance_curve_elastica(spline, ref, curve.placement)
+    check("sketch B-spline within 1e-3 of the engine's elastica", d <= 1e-3, d)
+    fit = fits[0]
+    d = support.distance_curve_elastica(fit.Shape.Edges[0], ref, curve.placement)
+    check("ElasticaFit shape within tolerance", d <= fit.Tolerance, d)
+    check("ElasticaFit view provider", fit.ViewObject.Proxy.__class__.__name__ == "ViewProviderElasticaFit")
+    check("comb drawn", fit.ViewObject.ShowComb and fit.ViewObject.Proxy.comb_root.getNumChildren() > 0)
+
+    # double-click edits the feature in the same panel
+    Gui.Selection.clearSelection()
+    Gui.ActiveDocument.setEdit(fit.Name, 0)
+    settle()
+    form, buttons = panel_widgets()
+    check("edit panel open", form is not None)
+    form.findChild(__import__("PySide").QtGui.QSpinBox, "samplesBox").setValue(60)
+    press(buttons, "Ok")
+    check("edit applied", fit.Samples == 60 and fit.Status.startswith("ok"), fit.Status)
+
+    os.makedirs(OUT, exist_ok=True)
+    Gui.SendMsgToActiveView("ViewFit")
+    settle(10)
+    shot = os.path.join(OUT, "fit_elastica.png")
+    Gui.getMainWindow().grab().save(shot)
+    check("screenshot saved", os.path.getsize(shot) > 10000, shot)
+    # grab() misses the OpenGL view under Xvfb; the view renders itself off screen
+    view = Gui.ActiveDocument.ActiveView
+    view.viewTop()
+    Gui.SendMsgToActiveView("ViewFit")
+    settle(5)
+    view.saveImage(os.path.join(OUT, "fit_elastica_3d.png"), 1200, 800, "Current")
+
+    # a closed curve: the command runs, the panel says why, OK writes nothing
+    circle = doc.addObject("Sketcher::SketchObject", "Circle")
+    import Part
+    circle.addGeometry(Part.Circle(App.Vector(), App.Vector(0, 0, 1), 10), False)
+    doc.recompute()
+    names = set(o.Name for o in doc.Objects)
+    undo = doc.UndoCount
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(circle)
+    settle()
+    Gui.runCommand("Elastica_FitElastica")
+    settle()
+    form, buttons = panel_widgets()
+    text = form.findChild(__import__("PySide").QtGui.QLabel, "resultsLabel").text() if form else ""
+    check("closed curve: message in the panel", "closed" in text, text[:120])
+    press(buttons, "Ok")
+    check("closed curve: OK keeps the panel open", panel_widgets()[0] is not None)
+    press(panel_widgets()[1], "Cancel")
+    check("closed curve: nothing written", set(o.Name for o in doc.Objects) == names
+          and doc.UndoCount == undo)
+    Gui.getMainWindow().grab().save(os.path.join(OUT, "closed_curve_refused.png"))
+
+
+code = 1
+try:
+    main()
+    code = 0 if checks and all(c["ok"] for c in checks) else 1
+except Exception:
+    check("no exception", False, traceback.format_exc())
+finally:
+    os.makedirs(OUT, exist_ok=True)
+    with open(os.path.join(OUT, "result.json"), "w") as f:
+        json.dump({"passed": code == 0, "checks": checks}, f, indent=1)
+    for d in list(App.listDocuments()):
+        App.closeDocument(d)
+    sys.stdout.flush()
+    os._exit(code)
