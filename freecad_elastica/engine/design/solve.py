@@ -24,6 +24,7 @@ import math
 import numpy as np
 
 from .euclidean import EuclideanSystem
+from .constrained import slsqp_then_newton
 from .initial_guess import clc_angles, min_variation_angles, shortest_clc
 from .min_variation import MinVariationSystem, SimilarityMinVariationSystem
 from .newton import newton
@@ -197,17 +198,57 @@ STRATEGIES = {
 }
 
 
+def _slsqp_fallback(tried):
+    """SLSQP on the constrained problem from the best failed start (see :mod:`.constrained`)."""
+    finite = [a for a in tried if np.isfinite(a.outcome.residual_norm)]
+    if not finite:
+        return None
+    seed = min(finite, key=lambda a: a.outcome.residual_norm)
+    psi, _, l = seed.system.unpack(seed.x)
+    if not (np.all(np.isfinite(psi)) and np.isfinite(l) and l > 0):
+        return None
+    out = slsqp_then_newton(seed.system, psi, l, NEWTON_TOL, ACCEPT_TOL)
+    if out is None:
+        return None
+    return Attempt(seed.system, out.x, out, "SLSQP on the constrained problem, then Newton")
+
+
+def _hints(kind, p, attempt):
+    """Why the failure is likely, read off the closest attempt."""
+    if kind not in ("turn_limited", "similarity_turn_limited"):
+        return []
+    psi, _, l = attempt.system.unpack(attempt.x)
+    ratio = float(np.max(np.abs(np.diff(psi)))) / (l * p["K"])
+    if ratio > 1.02:                 # 1.02^200 ≈ 52: past the limit the numbers explode
+        return ["the closest attempt turns by up to %.3g times the limit %s: the turn limit "
+                "looks impossible for these end conditions; raise K or N"
+                % (ratio, "lK" if kind == "turn_limited" else "K")]
+    return []
+
+
 def solve(kind, p):
     """Run the kind's starts; return (best Attempt, message).
 
     The returned attempt is the acceptable one of least energy, or else the
-    one with the smallest residual (so that the caller can report it with converged = False).
+    one with the smallest residual (so that the caller can report it with
+    converged = False).  When no start succeeds, SLSQP on the constrained
+    problem is the last resort.
     """
     best, tried = _best(STRATEGIES[kind](p))
+    if best is None:
+        last = _slsqp_fallback(tried)
+        if last is not None:
+            tried.append(last)
+            if last.ok:
+                best = last
     if best is not None:
         return best, "%s (%s)" % (best.outcome.message, best.label)
     finite = [a for a in tried if np.isfinite(a.outcome.residual_norm)]
     if not finite:
         return None, "; ".join(a.describe() for a in tried)
     worst = min(finite, key=lambda a: a.outcome.residual_norm)
-    return worst, "no solution found: " + "; ".join(a.describe() for a in tried)
+    why = [a.system.admissible(a.x) for a in tried if a.outcome.converged]
+    why = [w for w in why if w]
+    why += _hints(kind, p, worst)
+    head = "no solution found" + (" (%s)" % "; ".join(why) if why else "")
+    return worst, head + ": " + "; ".join(a.describe() for a in tried)
