@@ -25,8 +25,9 @@ Deliberate improvements on the paper, which follows one path:
   (the problem is non-convex, Fig. 1).  They cover: the other branch when
   k is near 1 (k ↦ 1/k), both orientations of a non-inflectional curve
   whose curvature sign is mixed, segment counts with the paper's minimal
-  height (half of u_max − u_min) and with all oscillations (Fig. 6 right
-  and left), the tangent-phase recovery of s₀, ℓ (``phase_by_tangent``),
+  height (half of u_max − u_min), the same but with low end pieces counted
+  (an end is only part of an oscillation), and with all oscillations
+  (Fig. 6 right and left), the tangent-phase recovery of s₀, ℓ (``phase_by_tangent``),
   and the degenerate line / arc when the curve is nearly straight or
   nearly circular.  Each is scored with the translation of (3.10) and also
   with S, φ, x₀, y₀ re-solved as one linear least-squares problem (for fixed
@@ -202,9 +203,11 @@ def _phases(geo, aff, k):
     u_min, u_max = aff.interval(k, positive=True)
     height = u_max - u_min
     out = []
-    for label, threshold in (("count-half", PAPER_HEIGHT * height),
-                             ("count-all", max(SMALL_HEIGHT * height, 4.0 * geo.noise))):
-        s0, s1, _ = phase_by_counting(aff.u, u_min, u_max, k, S, threshold)
+    small = max(SMALL_HEIGHT * height, 4.0 * geo.noise)
+    for label, threshold, ends in (("count-half", PAPER_HEIGHT * height, None),
+                                   ("count-half-ends", PAPER_HEIGHT * height, small),
+                                   ("count-all", small, None)):
+        s0, s1, _ = phase_by_counting(aff.u, u_min, u_max, k, S, threshold, ends)
         out.append((label, s0, s1, phi))
     res = phase_by_tangent(geo.theta - phi, u_max - aff.u, k, S, geo.s / geo.length,
                            geo.weights, geo.length)

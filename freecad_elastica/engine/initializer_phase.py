@@ -84,14 +84,17 @@ def amplitude_on_segment(j, base, k):
     return (j + 1) * W - base
 
 
-def monotone_turns(u, threshold):
+def monotone_turns(u, threshold, end_threshold=None):
     """Turning points of u that bound monotone segments of height ≥ threshold.
 
     Returns (turns, first_direction): indices of the interior turning points
     and +1 / −1 for u increasing / decreasing on the first counted segment.
     A rise or fall smaller than ``threshold`` is not a segment of its own
     (hysteresis), so noise and the small oscillations of Fig. 6 (right) are
-    ignored; a short piece at either end joins its neighbour.
+    ignored; a short piece at either end joins its neighbour (the paper's
+    rule).  With ``end_threshold``, a piece at either end counts as soon as
+    it is that high: the first and last segments of a curve are only parts
+    of an oscillation and may be low although they are real.
     """
     u = np.asarray(u, dtype=float)
     n = len(u)
@@ -109,7 +112,11 @@ def monotone_turns(u, threshold):
                 lo = i
             if u[hi] - u[lo] >= threshold and u[hi] > u[lo]:
                 direction = first = 1 if hi > lo else -1
-                ext = hi if direction > 0 else lo
+                ext, start = (hi, lo) if direction > 0 else (lo, hi)
+                if end_threshold is not None and start > 0 \
+                        and abs(u[start] - u[0]) >= end_threshold:
+                    turns.append(int(start))
+                    first = -direction
         elif direction > 0:
             if v >= u[ext]:
                 ext = i
@@ -123,17 +130,21 @@ def monotone_turns(u, threshold):
                 turns.append(int(ext))
                 direction, ext = 1, i
     if first == 0:
+        if end_threshold is not None and end_threshold < threshold:
+            return monotone_turns(u, end_threshold)
         first = 1 if u[-1] > u[0] else -1
+    elif end_threshold is not None and ext < n - 1 and abs(u[-1] - u[ext]) >= end_threshold:
+        turns.append(int(ext))
     return turns, first
 
 
-def phase_by_counting(u, u_min, u_max, k, S, threshold):
+def phase_by_counting(u, u_min, u_max, k, S, threshold, end_threshold=None):
     """(s₀, s₁) by the paper's segment counting (§3 after (3.9), §4).
 
     Assumes the orientation with ℓ > 0 (curvature ≥ 0 for k ≥ 1; the caller
     reverses negatively curved non-inflectional input, as the Remark says).
     """
-    turns, first = monotone_turns(u, threshold)
+    turns, first = monotone_turns(u, threshold, end_threshold)
     n_seg = len(turns) + 1
     j0 = 0 if first < 0 else -1
     j1 = j0 + n_seg - 1

@@ -291,3 +291,17 @@ def test_speed_1000_points():
     for _ in range(5):
         initial_guess(pts)
     assert (time.perf_counter() - t0) / 5 < 0.25
+
+
+def test_end_pieces_count_with_end_threshold():
+    """A low last piece (the curve ends just past an extremum of u) counts with end_threshold."""
+    x = np.linspace(0.3, 2 * math.pi + 0.2, 2000)
+    u = np.cos(x)                           # falls, rises, then falls a little at the end
+    turns, first = monotone_turns(u, 1.0)
+    assert len(turns) == 1 and first < 0     # the paper's rule ignores the last piece
+    turns, first = monotone_turns(u, 1.0, end_threshold=1e-6)
+    assert len(turns) == 2 and first < 0
+    assert x[turns[-1]] == pytest.approx(2 * math.pi, abs=1e-2)
+    # and a low first piece
+    turns, first = monotone_turns(u[::-1], 1.0, end_threshold=1e-6)
+    assert len(turns) == 2 and first > 0
