@@ -94,6 +94,23 @@ def selection_edges(obj, subnames=()):
     return edges, tuple(edge_names)
 
 
+def to_global(obj, edges):
+    """``obj``'s edges (given in its container's frame) moved to global coordinates.
+
+    Inside an App::Part or a Body an object's shape is in the container's
+    frame; the output goes to the document root, so everything is global.
+    """
+    parent = obj.getGlobalPlacement().multiply(obj.Placement.inverse())
+    if parent.isIdentity():
+        return list(edges)
+    moved = []
+    for edge in edges:
+        edge = edge.copy()
+        edge.Placement = parent.multiply(edge.Placement)
+        moved.append(edge)
+    return moved
+
+
 def _ends(edge):
     return (edge.valueAt(edge.FirstParameter), edge.valueAt(edge.LastParameter))
 
@@ -233,6 +250,7 @@ def planar_curve(obj, subnames=(), samples=100, edges=None, placement=None):
     used = ()
     if edges is None:
         edges, used = selection_edges(obj, subnames)
+        edges = to_global(obj, edges)
     chain = chain_edges(list(edges))
     if placement is None:
         placement = obj.getGlobalPlacement() if is_sketch(obj) else plane_of_chain(chain)

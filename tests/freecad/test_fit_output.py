@@ -81,6 +81,21 @@ class TestFitSketch(DocTestCase):
         sk = chain_sketch(self.doc, tilted())
         self.check_sketch_output(sk)
 
+    def test_sketch_inside_a_part_container(self):
+        part = self.doc.addObject("App::Part", "Part")
+        part.Placement = App.Placement(V(0, 0, 50), App.Rotation(V(1, 0, 0), 90))
+        sk = bezier_sketch(self.doc, placement=App.Placement(V(5, 0, 0), App.Rotation()))
+        part.addObject(sk)
+        self.doc.recompute()
+        out, ref = self.check_sketch_output(sk, fix_endpoints=True)
+        # the output sits on the source in global space: ends mapped by hand
+        world = part.Placement.multiply(sk.Placement)
+        spline = [g for g in out.Geometry if isinstance(g, Part.BSplineCurve)][0]
+        got = sorted(tuple(round(c, 6) for c in out.Placement.multVec(p))
+                     for p in (spline.StartPoint, spline.EndPoint))
+        want = sorted(tuple(round(c, 6) for c in world.multVec(V(x, 0, 0))) for x in (0, 100))
+        self.assertEqual(got, want)
+
     def test_constraints_and_forms(self):
         sk = bezier_sketch(self.doc)
         out, ref = self.check_sketch_output(sk, fix_endpoints=True, output="both",
