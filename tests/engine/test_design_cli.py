@@ -63,9 +63,8 @@ def test_bad_input_exit_code_2(capsys):
 
 def test_no_solution_exit_code_1(tmp_path, capsys):
     out = tmp_path / "d.json"
-    rc = _run(["design", "--end", "12", "0", "--start-angle", "90", "--end-angle", "135",
-               "-N", "256", "--kind", "turn_limited", "--K", "0.4", "--m", "3000",
-               "--beta", "1", "--json", str(out)])
+    rc = _run(["design", "--end", "3.58", "-19.02", "--start-angle", "2.48", "--end-angle",
+               "-0.49", "--radians", "-N", "16", "--kind", "similarity", "--json", str(out)])
     assert rc == 1
     assert json.loads(out.read_text())["converged"] is False
     assert "no solution found" in capsys.readouterr().err

@@ -80,10 +80,14 @@ def test_impossible_closing_condition():
 
 
 def test_no_solution_is_reported_not_hidden():
-    """m = 3000 at N = 256 defeats Newton (the penalty is a near-barrier): converged = False."""
-    r = _call(kind="turn_limited", start_angle=math.pi / 2, end_angle=3 * math.pi / 4,
-              end=(12, 0), N=256, K=0.4, m=3000, beta=1.0)
+    """Problem (3) whose only stationary point has Σ cos Ψ_i < 0 (end on the negative x-axis)."""
+    r = design((0, 0), 2.48, (3.58, -19.02), -0.49, 16, kind="similarity")
     assert not r.converged
-    assert r.message.startswith("no solution found")
-    assert r.residual_norm > 1e-9
-    assert np.all(np.isfinite(r.points))
+    assert r.message.startswith("no solution found (the reach")
+    assert np.all(np.isfinite(r.points)) and np.isfinite(r.residual_norm)
+
+
+def test_exceeded_turn_limit_is_named():
+    r = design((0, 0), 3.02, (8.99, 1.65), 2.9, 16, kind="similarity_turn_limited")
+    assert not r.converged
+    assert "times the limit K" in r.message

@@ -110,7 +110,11 @@ def _parameters(kind, N, alpha, beta, K, m, end_turns, L, psi0, psiN):
             raise ElasticaError("K must be positive, got %g" % K)
         if m is None:
             m = 100
-        if isinstance(m, bool) or float(m) != int(m) or int(m) < 1:
+        try:
+            bad_m = isinstance(m, bool) or float(m) != int(m) or int(m) < 1
+        except (TypeError, ValueError, OverflowError):
+            bad_m = True
+        if bad_m:
             raise ElasticaError("m must be a positive integer (the penalty is θ^{2m}), got %r" % (m,))
         p["K"], p["m"] = K, int(m)
         if kind == "similarity_turn_limited" and abs(psiN - psi0) > N * K:
