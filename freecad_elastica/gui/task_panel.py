@@ -138,7 +138,11 @@ class FitTaskPanel:
 
     # buttons
     def getStandardButtons(self):
-        return int(QtGui.QDialogButtonBox.Ok | QtGui.QDialogButtonBox.Cancel)
+        buttons = QtGui.QDialogButtonBox.Ok | QtGui.QDialogButtonBox.Cancel
+        try:
+            return int(buttons)
+        except TypeError:  # PySide6 flags (FreeCAD 1.x with Qt 6)
+            return buttons.value
 
     def accept(self):
         fit = self.current()

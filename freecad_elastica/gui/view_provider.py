@@ -6,7 +6,7 @@ Keep the module path and class name: saved documents name them.
 import FreeCAD as App
 import FreeCADGui as Gui
 
-from ..app import comb
+from ..app import comb, edges_in
 from . import coin_lines, resources
 
 FIT_COLOR = (0.1, 0.4, 0.85)
@@ -70,10 +70,13 @@ class ViewProviderElasticaFit:
                 c = comb.fit_comb(fit, teeth, vobj.CombScale) if fit else \
                     comb.shape_comb(obj.Shape, teeth, vobj.CombScale)
                 root.addChild(coin_lines.polylines_node(c.polylines(), COMB_COLOR, 1.2))
-            if vobj.ShowSourceComb and fit is not None:
-                c = comb.edges_comb(fit.sampled.chain, fit.placement, teeth, vobj.CombScale)
+            if vobj.ShowSourceComb:
+                # after reopening there is no fit in memory yet: read the source's edges
+                sampled = fit.sampled if fit else edges_in.planar_curve(
+                    obj.Source[0], tuple(obj.Source[1] or ()), edges_in.MIN_SAMPLES)
+                c = comb.edges_comb(sampled.chain, obj.Placement, teeth, vobj.CombScale)
                 root.addChild(coin_lines.polylines_node(c.polylines(), SOURCE_COMB_COLOR, 1.0))
-        except (ValueError, ArithmeticError) as exc:  # a comb is display only: never fail the view
+        except (ValueError, ArithmeticError, TypeError) as exc:  # display only: never fail the view
             App.Console.PrintWarning("%s: no curvature comb: %s\n" % (obj.Label, exc))
 
     def doubleClicked(self, vobj):

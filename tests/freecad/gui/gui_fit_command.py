@@ -104,6 +104,21 @@ def main():
     check("ElasticaFit view provider", fit.ViewObject.Proxy.__class__.__name__ == "ViewProviderElasticaFit")
     check("comb drawn", fit.ViewObject.ShowComb and fit.ViewObject.Proxy.comb_root.getNumChildren() > 0)
 
+    # the comb toggle works on the selected fit
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(fit)
+    settle()
+    toggle = Gui.Command.get("Elastica_ToggleComb")
+    check("comb toggle active for a fit", toggle.isActive())
+    Gui.runCommand("Elastica_ToggleComb")
+    settle()
+    check("comb toggled off", not fit.ViewObject.ShowComb
+          and fit.ViewObject.Proxy.comb_root.getNumChildren() == 0)
+    fit.ViewObject.ShowComb = True
+    fit.ViewObject.ShowSourceComb = True
+    settle()
+    check("fit and source combs drawn", fit.ViewObject.Proxy.comb_root.getNumChildren() == 2)
+
     # double-click edits the feature in the same panel
     Gui.Selection.clearSelection()
     Gui.ActiveDocument.setEdit(fit.Name, 0)
