@@ -35,7 +35,8 @@ Method (local weighted polynomial regression in arc length):
   widest m whose curvature agrees with that of every narrower m within
   ``LEPSKI`` times the narrower one's predicted noise (median over the
   samples): growing bias shows up as disagreement, pure noise does not.
-  On clean data it stops at a small m (3 to 6 on the test curves).
+  When the predicted curvature noise at m = 3 is below ``CLEAN_RATIO`` of
+  the curvature scale max(1/L, rms κ), m = 3 is kept without trying more.
 
 The estimates feed the linear least-squares problems (3.2) and (3.5), in
 which zero-mean noise in κ and θ does not bias the result, and on an exact
@@ -56,6 +57,8 @@ DEGREE = 5
 MIN_HALF = 3
 #: Lepski's constant: allowed rms disagreement, in units of the predicted κ noise
 LEPSKI = 2.0
+#: predicted curvature noise (fraction of the curvature scale) below which m stays minimal
+CLEAN_RATIO = 1e-6
 #: growth factor of the half-window ladder
 LADDER_GROWTH = 1.4
 
@@ -102,25 +105,21 @@ def _windows(n, m):
     return starts[:, None] + np.arange(w)[None, :]
 
 
-def _spd_solve(A, B):
-    """Solve the batch of small SPD systems A X = B by elimination vectorized over the batch.
+def _spd_inverse(A):
+    """Inverses of a batch of small SPD matrices, via LAPACK's batched Cholesky.
 
-    (numpy's batched LU is slow for thousands of 4×4 systems; no pivoting is
-    needed for the positive definite normal matrices of the local fits.)
+    (numpy's batched LU inverse is slow for thousands of 6×6 systems; the
+    triangular solves are vectorized over the batch instead.)
     """
-    A = A.copy()
-    X = B.astype(float, copy=True)
-    p = A.shape[1]
+    L = np.linalg.cholesky(A)
+    n, p, _ = A.shape
+    Linv = np.zeros_like(A)
     for i in range(p):
-        piv = A[:, i, i]
-        for r in range(i + 1, p):
-            f = (A[:, r, i] / piv)[:, None]
-            A[:, r, i:] -= f * A[:, i, i:]
-            X[:, r] -= f * X[:, i]
-    for i in range(p - 1, -1, -1):
-        X[:, i] -= np.einsum("nj,njk->nk", A[:, i, i + 1:], X[:, i + 1:])
-        X[:, i] /= A[:, i, i][:, None]
-    return X
+        Linv[:, i, i] = 1.0 / L[:, i, i]
+        if i:
+            Linv[:, i, :i] = -np.einsum("nk,nkj->nj", L[:, i, :i], Linv[:, :i, :i]) \
+                / L[:, i, i][:, None]
+    return np.transpose(Linv, (0, 2, 1)) @ Linv
 
 
 def _local_fit(c, xy, m, degree=None, weighted=True):
@@ -148,25 +147,32 @@ def _local_fit(c, xy, m, degree=None, weighted=True):
         wt = np.ones_like(z)
     VW = V * wt[..., None]
     VWt = np.transpose(VW, (0, 2, 1))
-    ainv = _spd_solve(VWt @ V, np.broadcast_to(np.eye(p + 1), (n, p + 1, p + 1)))
+    ainv = _spd_inverse(VWt @ V)
     coef = ainv @ (VWt @ xy[idx])
-    # smoother = ainv·VWᵀ, so |row j|² = (ainv·VWᵀVW·ainv)_jj and H_ii = (ainv·VWᵀ)₀,centre
-    gram = ainv @ (VWt @ VW) @ ainv
-    row2 = np.sqrt(gram[:, 2, 2]) if p >= 2 else np.zeros(n)
+    # smoother = ainv·VWᵀ: row j is VW·ainv_j, and H_ii is row 0 at the centre
+    rows = VW @ np.transpose(ainv[:, [0, min(2, p)], :], (0, 2, 1))     # (n, w, 2)
+    row2 = np.sqrt(np.sum(rows[:, :, 1] ** 2, axis=1)) if p >= 2 else np.zeros(n)
     centre = np.arange(n) - idx[:, 0]
-    hat = np.einsum("ni,ni->n", ainv[:, 0, :], VW[np.arange(n), centre, :])
-    return coef, h, row2, 1.0 - 2.0 * hat + gram[:, 0, 0]
+    hat = rows[np.arange(n), centre, 0]
+    return coef, h, row2, 1.0 - 2.0 * hat + np.sum(rows[:, :, 0] ** 2, axis=1)
 
 
-def _derivatives(coef, h, zeta=0.0):
-    """First and second derivative (n, 2) in c at offset ``zeta`` (units of h, per row)."""
+def _derivatives(coef, h, zeta=None):
+    """First and second derivative (n, 2) in c at offset ``zeta`` (units of h, per row; None: 0)."""
     p = coef.shape[1] - 1
-    z = np.broadcast_to(np.asarray(zeta, dtype=float), h.shape)[:, None]
-    j = np.arange(1, p + 1)
-    d1 = np.sum((j * z ** (j - 1))[..., None] * coef[:, 1:], axis=1) / h[:, None]
-    j2 = np.arange(2, p + 1)
-    d2 = np.sum((j2 * (j2 - 1) * z ** (j2 - 2))[..., None] * coef[:, 2:], axis=1) / h[:, None] ** 2
-    return d1, d2
+    hh = h[:, None]
+    if zeta is None:
+        d2 = 2.0 * coef[:, 2] / hh ** 2 if p >= 2 else np.zeros_like(coef[:, 1])
+        return coef[:, 1] / hh, d2
+    z = np.asarray(zeta, dtype=float)[:, None]
+    # Horner on the derivative polynomials Σ j a_j z^(j-1) and Σ j(j-1) a_j z^(j-2)
+    d1 = p * coef[:, p]
+    d2 = p * (p - 1) * coef[:, p] if p >= 2 else np.zeros_like(d1)
+    for j in range(p - 1, 0, -1):
+        d1 = d1 * z + j * coef[:, j]
+        if j >= 2:
+            d2 = d2 * z + j * (j - 1) * coef[:, j]
+    return d1 / hh, d2 / hh ** 2
 
 
 def _noise(xy, coef, d1, resid_var):
@@ -242,6 +248,10 @@ def estimate_geometry(points, *, half_window=None):
     noise = levels[0].noise
     if half_window is not None:
         levels = [_level(c, xy, ladder[0], noise)]
+    # clean data: the curvature noise is already negligible, nothing to gain by widening
+    scale = max(1.0 / c[-1], float(np.sqrt(np.mean(levels[0].kappa ** 2))))
+    if np.median(levels[0].kappa_sd) <= CLEAN_RATIO * scale:
+        ladder = ladder[:1]
     # Lepski's rule: widen while the wider estimate agrees with every narrower one
     # within LEPSKI times the narrower one's noise (bias would show as disagreement);
     # medians, because a few samples with a tiny fitted speed have huge κ noise
