@@ -83,6 +83,8 @@ def main():
     check("panel shows deviation and residuals", "B-spline deviation" in text and "R4" in text, text[:80])
     form.findChild(__import__("PySide").QtGui.QCheckBox, "showCombBox").setChecked(True)
     settle()
+    os.makedirs(OUT, exist_ok=True)
+    Gui.getMainWindow().grab().save(os.path.join(OUT, "task_panel.png"))
     press(buttons, "Ok")
     check("panel closed", panel_widgets()[0] is None)
     new = [doc.getObject(n) for n in set(o.Name for o in doc.Objects) - names]
