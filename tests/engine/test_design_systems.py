@@ -182,3 +182,30 @@ def test_reported_energy_matches_the_points(results):
             else:
                 E = a * np.sum(D2 ** 2) + b / C
         assert r.energy == pytest.approx(E, rel=1e-8), case
+
+
+def test_random_end_conditions_every_converged_answer_satisfies_its_system():
+    """Random ends, every kind: converged means the independent system holds to 1e-9."""
+    from freecad_elastica.engine import ElasticaError
+
+    rng = np.random.default_rng(11)
+    kinds = ["classical", "similarity", "turn_limited", "similarity_turn_limited",
+             "min_variation", "similarity_min_variation"]
+    converged = dict.fromkeys(kinds, 0)
+    for _ in range(8):
+        a0, a1 = rng.uniform(-math.pi, math.pi, 2)
+        start, end = rng.uniform(-10, 10, 2), rng.uniform(-10, 10, 2)
+        for kind in kinds:
+            try:
+                r = design(start, a0, end, a1, 16, kind=kind)
+            except ElasticaError:
+                continue
+            if r.converged:
+                converged[kind] += 1
+                assert np.max(np.abs(paper_residual(r))) <= 1e-9, (kind, a0, a1)
+                assert tuple(r.points[-1]) == tuple(end) and r.angles[-1] == a1
+            else:
+                assert r.message.startswith("no solution found")
+    # the Euclidean kinds always find their answer here
+    assert converged["classical"] == converged["turn_limited"] == 8
+    assert converged["min_variation"] == 8

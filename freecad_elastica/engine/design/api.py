@@ -169,8 +169,9 @@ def design(start, start_angle, end, end_angle, N, *, kind="classical", alpha=1.0
     angles[0], angles[-1] = a0, a1
     params = {k: v for k, v in p.items() if k not in ("psi0", "psiN")}
     params["kind"] = kind
-    if not all(np.all(np.isfinite(v)) for v in (world, angles, [l, residual_norm])):
+    energy = system.energy(x)
+    if not all(np.all(np.isfinite(v)) for v in (world, angles, [l, residual_norm, energy])):
         raise ElasticaError("design failed for kind %r: %s" % (kind, message))
-    return DesignResult(kind, params, world, angles, l * frame.scale, system.energy(x),
+    return DesignResult(kind, params, world, angles, l * frame.scale, energy,
                         multipliers, psi, l, residual_norm, frame, converged, message,
                         attempt.outcome.iterations)

@@ -79,7 +79,7 @@ def _best(attempts_iter):
                 break
             continue
         tried.append(att)
-    good = [a for a in tried if a.ok]
+    good = [a for a in tried if a.ok and vars(a.system) == vars(tried[0].system)]
     if not good:
         return None, tried
     return min(good, key=lambda a: a.system.energy(a.x)), tried
@@ -198,8 +198,12 @@ STRATEGIES = {
 }
 
 
-def _slsqp_fallback(tried):
-    """SLSQP on the constrained problem from the best failed start (see :mod:`.constrained`)."""
+def _slsqp_fallback(target, tried):
+    """SLSQP on the constrained problem from the closest failed start (see :mod:`.constrained`).
+
+    The start may come from a continuation rung (another m); the problem
+    solved is always the asked one, ``target``.
+    """
     finite = [a for a in tried if np.isfinite(a.outcome.residual_norm)]
     if not finite:
         return None
@@ -207,10 +211,10 @@ def _slsqp_fallback(tried):
     psi, _, l = seed.system.unpack(seed.x)
     if not (np.all(np.isfinite(psi)) and np.isfinite(l) and l > 0):
         return None
-    out = slsqp_then_newton(seed.system, psi, l, NEWTON_TOL, ACCEPT_TOL)
+    out = slsqp_then_newton(target, psi, l, NEWTON_TOL, ACCEPT_TOL)
     if out is None:
         return None
-    return Attempt(seed.system, out.x, out, "SLSQP on the constrained problem, then Newton")
+    return Attempt(target, out.x, out, "SLSQP on the constrained problem, then Newton")
 
 
 def _hints(kind, p, attempt):
@@ -235,19 +239,22 @@ def solve(kind, p):
     problem is the last resort.
     """
     best, tried = _best(STRATEGIES[kind](p))
+    # every strategy starts with the asked problem; later rungs may solve other m
+    target = tried[0].system
     if best is None:
-        last = _slsqp_fallback(tried)
+        last = _slsqp_fallback(target, tried)
         if last is not None:
             tried.append(last)
             if last.ok:
                 best = last
     if best is not None:
         return best, "%s (%s)" % (best.outcome.message, best.label)
-    finite = [a for a in tried if np.isfinite(a.outcome.residual_norm)]
-    if not finite:
+    own = [a for a in tried if vars(a.system) == vars(target)
+           and np.isfinite(a.outcome.residual_norm)]
+    if not own:
         return None, "; ".join(a.describe() for a in tried)
-    worst = min(finite, key=lambda a: a.outcome.residual_norm)
-    why = [a.system.admissible(a.x) for a in tried if a.outcome.converged]
+    worst = min(own, key=lambda a: a.outcome.residual_norm)
+    why = [a.system.admissible(a.x) for a in own if a.outcome.converged]
     why = [w for w in why if w]
     why += _hints(kind, p, worst)
     head = "no solution found" + (" (%s)" % "; ".join(why) if why else "")
