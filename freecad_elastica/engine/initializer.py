@@ -61,6 +61,8 @@ BORDER = 0.15
 PAPER_HEIGHT = 0.5
 #: minimal height when all oscillations count (Fig. 6 left), fraction of u_max − u_min
 SMALL_HEIGHT = 1e-9
+#: k below which no elliptic branch is built (the sample is straight for it)
+K_TINY = 1e-6
 #: λ·L² below which the curve is treated as a line or a circle
 LAMBDA_TINY = 1e-10
 #: |∫κ ds| / ∫|κ| ds below which a non-inflectional curve's orientation is ambiguous
@@ -229,6 +231,8 @@ def _branches(aff, geo):
     clear = absolute > 0 and abs(total) >= ORIENTATION_CLEAR * absolute
     out = []
     for kb in ks:
+        if kb < K_TINY:
+            continue        # ζ_k with k → 0 is a straight line: the line candidate covers it
         if kb < 1.0:
             out.append((kb, False))
         else:

@@ -158,6 +158,7 @@ def test_affine_quantities_match_paper(k, sign):
     assert g.u_max == pytest.approx(c0, abs=1e-4 * S)
     assert g.inflectional == (k < 1)
     assert g.residuals["R1"] < 1e-3 and g.residuals["R2"] < 1e-3
+    assert g.residuals["R3"] < 1e-2      # an elastica stays inside [u_min, u_max]
 
 
 def test_negative_noninflectional_lambda_flips():
