@@ -8,7 +8,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from freecad_elastica.engine.discrete import DiscreteElastica
-from freecad_elastica.engine.discrete.potential import K_BAND, theta_partials
+from freecad_elastica.engine import elliptic
+from freecad_elastica.engine.discrete.potential import theta_partials, theta_potential
 from freecad_elastica.engine.errors import ElasticaError
 
 # one elastica per regime of Fig. 1: k < 0.9089…, 0.9089… < k < 1, k > 1; and z < 0
@@ -104,8 +105,7 @@ def _pendulum_sensitivity(u, k):
     return sol.y[0, -1] / 2, sol.y[2, -1] / 2
 
 
-@pytest.mark.parametrize("k", [0.3, 0.97, 1.0 - 0.3 * K_BAND, 1.0, 1.0 + 0.3 * K_BAND,
-                               1.0 + 3 * K_BAND, 1.6])
+@pytest.mark.parametrize("k", [0.0, 0.3, 0.97, 1.0 - 1e-7, 1.0, 1.0 + 1e-7, 1.0 + 1e-4, 1.6, 7.0])
 def test_theta_k_matches_the_pendulum_sensitivity(k):
     for u in (0.4, 1.7, 3.1):
         theta, theta_u, theta_k = theta_partials(np.array([u]), k)
@@ -116,6 +116,15 @@ def test_theta_k_matches_the_pendulum_sensitivity(k):
         uu = np.linspace(-4, 4, 9)
         assert np.allclose(theta_partials(uu, 1.0)[2],
                            (uu / np.cosh(uu) + np.sinh(uu)) / 2, atol=1e-10)
+
+
+def test_branch_for_k_above_one_is_the_continuous_amplitude():
+    u = np.linspace(-30, 30, 601)
+    for k in (1.0001, 1.3, 4.0):
+        th = theta_potential(u, k)
+        assert np.max(np.abs(th - elliptic.amplitude(k * u, 1.0 / k))) < 1e-12
+        assert np.all(np.diff(th) > 0)
+        assert np.max(np.abs(np.sin(th) - k * elliptic.jacobi(u, k)[0])) < 1e-12  # (3.20)
 
 
 def test_theta_is_continuous_across_k_equal_one():

@@ -7,7 +7,7 @@ Pipeline:
 2. the §4.2 initializer (:mod:`.initializer`), run on the resampled polyline;
 3. SLSQP (the shared :func:`..slsqp.minimize`) over the shape (ω, q, k) alone, the
    similarity (x0, y0, h, φ) projected out exactly (:mod:`.varpro`), in the well-scaled
-   variables of :class:`_Chart`.  Starts: the initializer's shape, the initializer re-run
+   variables of :mod:`.chart` (with fixed tangents the total turning is eliminated there).  Starts: the initializer's shape, the initializer re-run
    with k pinned just below and above 1, and the turning scan of :mod:`.starts`.  Each start
    gets a short polish (``POLISH_EVAL`` evaluations); the best ``RUNS`` are run to
    convergence and the best feasible end point wins.
@@ -29,7 +29,7 @@ from ..errors import ElasticaError
 from ..inputs import clean_points
 from ..results import FitResult
 from ..sampled_geometry import estimate_geometry
-from ..slsqp import minimize
+from .chart import Chart, TurningEliminated, run
 from .initializer import discrete_initial_guess, discrete_objective
 from .model import DiscreteElastica
 from .resample import resample_equal_chords
@@ -44,12 +44,14 @@ RUNS = 2
 POLISH_EVAL = 60
 #: shapes kept from the turning scan
 SCAN_KEEP = 6
-#: bounds on the optimizer's variables (c·ℓ, c·q_mid, k) of :class:`_Chart`: loose, only to keep SLSQP sane
-LOWER = np.array([-1e4, -1e5, 0.0])
-UPPER = np.array([1e4, 1e5, 1e3])
 #: tolerance on the tangent constraints (radians) given to NLopt
 EQ_TOL = 1e-10
 MAX_EVAL = 600
+#: SLSQP's stopping tolerances (relative change of ℒ, of the variables)
+FTOL_REL = 1e-13
+XTOL_REL = 1e-10
+#: ℒ in the unit-length frame at which a fit is exact to rounding
+EXACT = 1e-26
 
 
 def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
@@ -73,68 +75,45 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
                                                               bool(fix_tangents))]
     red = Reduced(Gn, mode, tau0, dtau)
     init = discrete_initial_guess(G)
+    # with fixed tangents both formulations run: eliminating the turning wins near circles
+    # and lines, the explicit constraint on inflectional curves (where ℓ = 0 can solve it)
+    problems = [TurningEliminated(red), Chart(red)] if fix_tangents else [Chart(red)]
     starts = _starts(G, init)
-    chart = _Chart(red)
     evaluations = 0
     # short polish of every start, then full runs from the best few
     polished = []
-    for shape in starts:
-        out = _run(chart, red, shape, POLISH_EVAL)
-        evaluations += out.evaluations
-        polished.append(out)
-    polished.sort(key=_rank)
+    for problem in problems:
+        for shape in starts:
+            y0 = problem.x_of(shape)
+            if y0 is None:
+                continue  # the fixed turning cannot be met near this start
+            out = _run(problem, y0, POLISH_EVAL)
+            evaluations += out.evaluations
+            polished.append((out, problem))
+            if out.f <= EXACT and not _rank(out)[0]:
+                break  # the input is a discrete elastica (to rounding): nothing can beat it
+    polished.sort(key=lambda pair: _rank(pair[0]))
     runs = []
-    for out in polished[:RUNS]:
-        full = _run(chart, red, out.x, MAX_EVAL)
+    for out, problem in polished[:RUNS]:
+        y0 = problem.x_of(out.x)
+        if y0 is None:
+            runs.append(out)
+            continue
+        full = _run(problem, y0, MAX_EVAL)
         evaluations += full.evaluations
         runs.append(full if _rank(full) <= _rank(out) else out)
     runs = [r for r in runs if np.isfinite(r.f)]
     if not runs:
         raise ElasticaError("the discrete fit found no usable elastica for this input")
     best = min(runs, key=_rank)
+    if not best.converged:
+        # a converged run within 0.1 % of ℒ (0.05 % of R4) is the more trustworthy report: the
+        # unconverged one typically gains that by using the constraint tolerance
+        alike = [r for r in runs if r.converged and _rank(r)[0] == _rank(best)[0]
+                 and r.f <= best.f * (1.0 + 1e-3) + 1e-300]
+        best = min(alike, key=_rank) if alike else best
     return _result(best, red, G, centre, L, init, evaluations, fix_endpoints, fix_tangents,
                    tau0, dtau)
-
-
-class _Chart:
-    """The optimizer's variables x = (c·ℓ, c·q_mid, k) with c = √(1 + k²).
-
-    ℓ = (N−1)·ω is the elliptic span of the whole curve and q_mid = q + ℓ/2 its middle.
-    For k ≫ 1, Θ = am(k·u, 1/k) depends on k·u: c·ℓ ≈ kℓ is then the amplitude span,
-    which stays put while k runs along the valley towards the circle (k → ∞); for k ≪ 1,
-    c ≈ 1.  All three variables are O(1) — SLSQP's quasi-Newton model needs that.
-    """
-
-    def __init__(self, red):
-        self.red = red
-        self.m = red.N - 1
-
-    def to_s(self, x):
-        x = np.asarray(x, dtype=float)
-        c = math.sqrt(1.0 + x[2] ** 2)
-        ell, qmid = x[0] / c, x[1] / c
-        return np.array([ell / self.m, qmid - 0.5 * ell, x[2]])
-
-    def to_x(self, s):
-        c = math.sqrt(1.0 + s[2] ** 2)
-        ell = s[0] * self.m
-        return np.array([c * ell, c * (s[1] + 0.5 * ell), s[2]])
-
-    def ds_dx(self, x):
-        k = float(x[2])
-        c = math.sqrt(1.0 + k * k)
-        dc = k / c
-        dell = np.array([1.0 / c, 0.0, -x[0] * dc / c ** 2])
-        dqmid = np.array([0.0, 1.0 / c, -x[1] * dc / c ** 2])
-        return np.array([dell / self.m, dqmid - 0.5 * dell, [0.0, 0.0, 1.0]])
-
-    def objective(self, x):
-        f, g = self.red.objective(self.to_s(x))
-        return f, g @ self.ds_dx(x)
-
-    def constraints(self, x):
-        c, J = self.red.constraints(self.to_s(x))
-        return c, J @ self.ds_dx(x)
 
 
 def _starts(G, init):
@@ -152,13 +131,9 @@ def _starts(G, init):
     return [np.array(s, dtype=float) for s in shapes]
 
 
-def _run(chart, red, shape, max_eval):
-    """One SLSQP run in the chart's variables from ``shape``; the outcome's x is a shape."""
-    out = minimize(chart.objective, chart.to_x(shape),
-                   eq=chart.constraints if red.n_eq else None, n_eq=red.n_eq,
-                   lower=LOWER, upper=UPPER, eq_tol=EQ_TOL, max_eval=max_eval)
-    out.x = chart.to_s(out.x)
-    return out
+def _run(problem, y0, max_eval):
+    return run(problem, y0, max_eval=max_eval, eq_tol=EQ_TOL, ftol_rel=FTOL_REL,
+               xtol_rel=XTOL_REL)
 
 
 def _rank(out):

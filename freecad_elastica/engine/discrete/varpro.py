@@ -36,10 +36,20 @@ class Reduced:
         self.tau0 = float(tau0)
         self.dtau = float(dtau)
         self.n_eq = {"free": 0, "endpoints": 0, "tangents": 1, "both": 2}[mode]
+        self._cache = None
 
     # -- similarity for a shape ------------------------------------------------------
     def solve(self, s, derivatives=True):
-        """(a, b, frame, da/ds or None) for the shape s."""
+        """(a, b, frame, da/ds or None) for the shape s (the last one is cached: SLSQP asks
+        for the objective and the constraints at the same point)."""
+        key = (float(s[0]), float(s[1]), float(s[2]), bool(derivatives))
+        if self._cache is not None and self._cache[0] == key:
+            return self._cache[1]
+        out = self._solve(s, derivatives)
+        self._cache = (key, out)
+        return out
+
+    def _solve(self, s, derivatives):
         f = shape_frame(s[0], s[1], s[2], self.N, derivatives)
         G, P = self.G, f.P
         da = None
@@ -77,6 +87,22 @@ class Reduced:
             dr = dr + f.P[:, None] * da[None, :]
         grad = np.real(np.conj(r) @ dr)
         return value, grad
+
+    def gauss_newton(self, s):
+        """Re(JᴴJ) (3 × 3) of the residual r(s) of the reduced problem — a preconditioner.
+
+        For the projected modes (free, tangents) the columns a·∂P are projected off span{P, 1}
+        (Kaufman's approximation of the variable-projection Jacobian).
+        """
+        a, _, f, da = self.solve(s)
+        J = a * f.dP
+        if da is not None:
+            J = J + f.P[:, None] * da[None, :]
+        if self.mode in ("free", "tangents"):
+            B = np.column_stack([f.P, np.ones(self.N)])
+            coef, *_ = np.linalg.lstsq(B, J, rcond=None)
+            J = J - B @ coef
+        return np.real(J.conj().T @ J)
 
     def constraints(self, s):
         """(c, ∂c/∂s) of the mode's tangent conditions (shape (n_eq,), (n_eq, 3))."""
