@@ -1,0 +1,184 @@
+"""Landen/Gauss transformations: the numerical core behind :mod:`.elliptic`.
+
+Two schemes evaluate sn, cn, dn and E(u) = ∫₀ᵘ dn² on a *reduced* argument
+(one quarter period each side of 0, see :mod:`.elliptic`), and optionally the
+partial derivatives of sn, cn, dn with respect to the modulus at fixed argument
+(forward-mode differentiation through the recursion):
+
+* :func:`descend` for small moduli, 0 <= k < 1/√2.  Gauss's transformation
+  k -> k₁ = (1 - k')/(1 + k') = k²/(1 + k')² is applied until k_N < 1e-8;
+  there sn = sin, cn = cos, dn = 1, E(y) = y to rounding, and the functions
+  are rebuilt level by level with
+
+      sn(w,k) = (1+k₁) s / (1 + k₁s²),  cn(w,k) = c d / (1 + k₁s²),
+      dn(w,k) = (1 - k₁s²) / (1 + k₁s²),
+      E(w,k)  = [2E(y,k₁) - (1 - k₁²) y + 2k₁ s·cn(w,k)] / (1 + k₁),
+
+  with w = (1 + k₁) y and s, c, d = sn, cn, dn(y, k₁).  The E step is our own
+  derivation (from ∫du/(1 + dn) = [u - E + cn(1 - dn)/sn]/k²); the tests
+  check it against mpmath and quadrature.
+
+* :func:`ascend` for moduli near 1, 1/√2 <= k <= √2, *on both sides of 1*.
+  With p = (1 - k)/(1 + k) (negative when k > 1) and M = √(1 - p²),
+
+      sn(u,k) = (1+p) s c/d,   cn(u,k) = (d - p/d)/(1 - p),
+      dn(u,k) = (d + p/d)/(1 + p),
+      E(u,k)  = [2E(v,M) + 2p v - M² s c/d] / (1 + p),
+
+  with v = u/(1 + p) and s, c, d = sn, cn, dn(v, M).  The step is repeated
+  (p_{n+1} = p_n²/(1 + M_n)²) until |p| < 1e-11, where the functions are
+  tanh, sech, sech and E = tanh.  Every map in this chain is analytic in k
+  across k = 1 (p passes through 0), so values *and* k-derivatives are smooth
+  there; nothing divides by k'² = 1 - k².  The identities hold for p < 0 by
+  analytic continuation in p, which is how k in (1, √2] is reached directly.
+
+Derivatives returned are ∂/∂k of sn, cn, dn at fixed argument; the caller
+gets ∂E/∂k from identities (see :mod:`.elliptic`).
+"""
+
+import math
+
+import numpy as np
+
+#: below this modulus the Gauss chain stops (sin/cos are then exact to ~k²/4)
+DESCEND_TOL = 1e-8
+#: below this |p| the Landen chain stops (tanh/sech are then exact to ~|p|^1.5)
+ASCEND_TOL = 1e-11
+#: the two schemes meet at the self-complementary modulus
+BAND_LO = math.sqrt(0.5)
+BAND_HI = math.sqrt(2.0)
+
+
+def _any_above(values, tol):
+    return bool(np.any(np.abs(values) > tol))
+
+
+def descend(x, k, want_dk=False):
+    """sn, cn, dn, E at (x, k) for 0 <= k < 1/√2 and |x| <= K(k).
+
+    ``k`` is a float or an array broadcasting with ``x``.  Returns
+    ``(s, c, d, e, ds, dc, dd)``; the last three are None unless ``want_dk``.
+    """
+    # chain of moduli; each level's modulus, its k-derivative and 1/(1+k_{n+1})
+    levels = []
+    kn, dkn = k, 1.0
+    scale, dlog = 1.0, 0.0           # x_n = scale·x, dlog = ∂ log(scale)/∂k
+    while _any_above(kn, DESCEND_TOL):
+        kp = np.sqrt((1.0 - kn) * (1.0 + kn))
+        k1 = (kn / (1.0 + kp)) ** 2
+        # dk1/dk_n = 2k/((1+k')² k'), finite for k < 1/√2
+        dk1 = dkn * 2.0 * kn / ((1.0 + kp) ** 2 * kp)
+        scale = scale / (1.0 + k1)
+        dlog = dlog - dk1 / (1.0 + k1)
+        levels.append((k1, dk1, scale))
+        kn, dkn = k1, dk1
+    y = scale * x
+    s, c = np.sin(y), np.cos(y)
+    d = np.ones_like(y)
+    e = y
+    ds = dc = dd = None
+    if want_dk:
+        dy = y * dlog
+        # first-order terms of sn, cn, dn in the bottom modulus k_N: their
+        # values are below rounding, but with no level at all (k < 1e-8) their
+        # k-derivatives, O(k), are the whole answer
+        g = 0.5 * kn * dkn * (y - s * c)
+        ds, dc, dd = c * (dy - g), s * (g - dy), -kn * dkn * s * s
+    # climb back: level (q, dq, scale_q) rebuilds modulus k_n from k_{n+1} = q
+    for q, dq, sc_q in reversed(levels):
+        s2 = s * s
+        w = 1.0 / (1.0 + q * s2)
+        cd = c * d
+        sn = (1.0 + q) * s * w
+        cn = cd * w
+        dn = 2.0 * w - 1.0
+        e = (2.0 * e - (1.0 - q * q) * sc_q * x + 2.0 * q * s * cn) / (1.0 + q)
+        if want_dk:
+            dw = -w * w * (dq * s2 + 2.0 * q * s * ds)
+            dsn = dq * s * w + (1.0 + q) * (ds * w + s * dw)
+            dcn = (dc * d + c * dd) * w + cd * dw
+            ds, dc, dd = dsn, dcn, 2.0 * dw
+        s, c, d = sn, cn, dn
+    return s, c, d, e, ds, dc, dd
+
+
+def ascend(x, k, want_dk=False):
+    """sn, cn, dn, E at (x, k) for 1/√2 <= k <= √2 on the reduced argument.
+
+    For k <= 1 the reduced range is |x| <= K(k); for k > 1 it is
+    |x| <= 2K(k) with the paper's K(k) = K(1/k)/(2k) (one period of cn).
+    Returns ``(s, c, d, e, ds, dc, dd)`` like :func:`descend`.
+    """
+    p = (1.0 - k) / (1.0 + k)
+    dp = -2.0 / (1.0 + k) ** 2
+    levels = []
+    scale, dlog = 1.0, 0.0
+    while True:              # at least one level, so that ∂/∂k is right at k = 1
+        scale = scale / (1.0 + p)
+        dlog = dlog - dp / (1.0 + p)
+        levels.append((p, dp, scale))
+        if not _any_above(p, ASCEND_TOL):
+            break
+        m = np.sqrt((1.0 - p) * (1.0 + p))
+        # p_{n+1} = (1 - M)/(1 + M) = p²/(1 + M)², dp_{n+1}/dp_n = 2p/((1+M)² M)
+        p, dp = p * p / (1.0 + m) ** 2, dp * 2.0 * p / ((1.0 + m) ** 2 * m)
+    y = scale * x
+    s = np.tanh(y)
+    c = 1.0 / np.cosh(y)
+    d = c
+    e = s
+    ds = dc = dd = None
+    if want_dk:
+        dy = y * dlog
+        ds = c * c * dy
+        dc = -s * c * dy
+        dd = dc
+    for q, dq, sc_q in reversed(levels):
+        r = s * c / d
+        g = q / d
+        sn = (1.0 + q) * r
+        cn = (d - g) / (1.0 - q)
+        dn = (d + g) / (1.0 + q)
+        e = (2.0 * e + 2.0 * q * sc_q * x - (1.0 - q) * (1.0 + q) * r) / (1.0 + q)
+        if want_dk:
+            dr = (ds * c + s * dc - r * dd) / d
+            dg = (dq - g * dd) / d
+            ds = dq * r + (1.0 + q) * dr
+            dc = (dd - dg + cn * dq) / (1.0 - q)
+            dd = (dd + dg - dn * dq) / (1.0 + q)
+        s, c, d = sn, cn, dn
+    return s, c, d, e, ds, dc, dd
+
+
+def complete(k, kp=None):
+    """K(k), E(k) and their k-derivatives for 0 <= k < 1 (floats or arrays).
+
+    Arithmetic-geometric mean of (1, k'), with k' = √((1-k)(1+k)) formed
+    without cancellation unless the caller passes an accurate ``kp`` (needed
+    for k = 1/k₀ with k₀ just above 1, where 1 - 1/k₀ would lose digits); E = K·(1 - Σ 2^(n-1) c_n²).  The derivatives are
+    dK/dk = (E - k'²K)/(k k'²) and dE/dk = (E - K)/k, replaced by their
+    Maclaurin series below k = 1e-3 where those quotients cancel.
+    """
+    k = np.asarray(k, dtype=float)
+    if kp is None:
+        kp = np.sqrt((1.0 - k) * (1.0 + k))
+    a, b = np.ones_like(k), kp
+    csum = 0.5 * k * k
+    power = 0.5
+    for _ in range(40):
+        c = 0.5 * (a - b)
+        a, b = 0.5 * (a + b), np.sqrt(a * b)
+        power *= 2.0
+        csum = csum + power * c * c
+        if not np.any(np.abs(c) > 1e-17 * a):
+            break
+    big_k = 0.5 * math.pi / a
+    big_e = big_k * (1.0 - csum)
+    small = k < 1e-3
+    safe_k = np.where(small, 1.0, k)
+    kp2 = kp * kp
+    dk_big = np.where(small, 0.5 * math.pi * (0.5 * k + 0.5625 * k ** 3),
+                      (big_e - kp2 * big_k) / (safe_k * np.where(small, 1.0, kp2)))
+    de_big = np.where(small, -0.5 * math.pi * (0.5 * k + 0.1875 * k ** 3),
+                      (big_e - big_k) / safe_k)
+    return big_k, big_e, dk_big, de_big
