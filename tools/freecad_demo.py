@@ -107,8 +107,19 @@ def main(argv=()):
     return 0
 
 
+def run(argv):
+    """main() with an exit status; freecadcmd would report success after a traceback."""
+    try:
+        return main(argv)
+    except ValueError as exc:  # the engine's and the FreeCAD side's input errors
+        print("freecad_demo: %s" % exc, file=sys.stderr)
+        return 1
+    except Exception:  # a bug: show it, and fail the job
+        import traceback
+        traceback.print_exc()
+        return 2
+
+
 # plain Python runs this file as __main__, freecadcmd under its file name
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
-elif __name__ == "freecad_demo":
-    main(sys.argv[1:])
+if __name__ in ("__main__", "freecad_demo"):
+    sys.exit(run(sys.argv[1:]))
