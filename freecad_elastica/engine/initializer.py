@@ -50,7 +50,7 @@ import numpy as np
 from .degenerate import _arc_from_sample, _line_from_sample, detect_degenerate
 from .elastica import Elastica, basic_zeta
 from .errors import ElasticaError
-from .initializer_phase import (clipped_delta, phase_by_counting, phase_by_tangent)
+from .initializer_phase import counting_amplitudes, phase_by_tangent, s_from_amplitude
 from .inputs import clean_points
 from .objective import Sample, objective, r4
 from .sampled_geometry import estimate_geometry
@@ -206,11 +206,14 @@ def _phases(geo, aff, k):
     height = u_max - u_min
     out = []
     small = max(SMALL_HEIGHT * height, 4.0 * geo.noise)
-    for label, threshold, ends in (("count-half", PAPER_HEIGHT * height, None),
-                                   ("count-half-ends", PAPER_HEIGHT * height, small),
-                                   ("count-all", small, None)):
-        s0, s1, _ = phase_by_counting(aff.u, u_min, u_max, k, S, threshold, ends)
-        out.append((label, s0, s1, phi))
+    variants = (("count-half", PAPER_HEIGHT * height, None),
+                ("count-half-ends", PAPER_HEIGHT * height, small),
+                ("count-all", small, None))
+    ams = [counting_amplitudes(aff.u, u_min, u_max, k, S, threshold, ends)[:2]
+           for _, threshold, ends in variants]
+    s = s_from_amplitude(np.ravel(ams), k).reshape(-1, 2)      # one F evaluation for all
+    for (label, _, _), (s0, s1) in zip(variants, s):
+        out.append((label, float(s0), float(s1), phi))
     res = phase_by_tangent(geo.theta - phi, u_max - aff.u, k, S, geo.s / geo.length,
                            geo.weights, geo.length)
     if res is not None:
@@ -283,7 +286,7 @@ def initial_guess(points):
         for label, s0, s1, phi in _phases(og, oaff, kb):
             if reverse:
                 s0, s1 = s1, s0
-            key = (round(s0, 12), round(s1, 12), round(phi, 12))
+            key = (float(s0), float(s1), float(phi))
             if key in seen or not (np.isfinite(s0) and np.isfinite(s1)) or s1 == s0:
                 continue
             seen.add(key)

@@ -40,6 +40,10 @@ import math
 import numpy as np
 
 from .elliptic import ellip_f
+from .inputs import trapezoid_weights
+
+#: samples used by the tangent-phase least squares at most
+TANGENT_SAMPLES = 257
 
 
 def s_from_amplitude(am, k):
@@ -138,8 +142,8 @@ def monotone_turns(u, threshold, end_threshold=None):
     return turns, first
 
 
-def phase_by_counting(u, u_min, u_max, k, S, threshold, end_threshold=None):
-    """(s₀, s₁) by the paper's segment counting (§3 after (3.9), §4).
+def counting_amplitudes(u, u_min, u_max, k, S, threshold, end_threshold=None):
+    """(am₀, am₁, number of segments) by the paper's segment counting (§3 after (3.9), §4).
 
     Assumes the orientation with ℓ > 0 (curvature ≥ 0 for k ≥ 1; the caller
     reverses negatively curved non-inflectional input, as the Remark says).
@@ -149,8 +153,12 @@ def phase_by_counting(u, u_min, u_max, k, S, threshold, end_threshold=None):
     j0 = 0 if first < 0 else -1
     j1 = j0 + n_seg - 1
     base = base_amplitude(clipped_delta([u[0], u[-1]], u_min, u_max), k, S)
-    am0 = amplitude_on_segment(j0, base[0], k)
-    am1 = amplitude_on_segment(j1, base[1], k)
+    return amplitude_on_segment(j0, base[0], k), amplitude_on_segment(j1, base[1], k), n_seg
+
+
+def phase_by_counting(u, u_min, u_max, k, S, threshold, end_threshold=None):
+    """(s₀, s₁, number of segments) by segment counting; s_i from the amplitudes."""
+    am0, am1, n_seg = counting_amplitudes(u, u_min, u_max, k, S, threshold, end_threshold)
     s0, s1 = s_from_amplitude([am0, am1], k)
     return float(s0), float(s1), n_seg
 
@@ -169,6 +177,11 @@ def phase_by_tangent(theta_rel, delta, k, S, tau, weights, length):
     angle (the nearly straight tails of k ≈ 1, where dam/ds → 0).
     """
     theta_rel = np.asarray(theta_rel, dtype=float)
+    if len(theta_rel) > TANGENT_SAMPLES:
+        # a mean over a few hundred samples is as good, and F costs per sample
+        pick = np.unique(np.linspace(0, len(theta_rel) - 1, TANGENT_SAMPLES).round().astype(int))
+        theta_rel, delta, tau = theta_rel[pick], np.asarray(delta)[pick], np.asarray(tau)[pick]
+        weights = trapezoid_weights(tau)
     if k < 1.0:
         # inflectional: |θ_rel| < π, so fix the 2π branch on the first sample
         theta_rel = theta_rel - 2.0 * math.pi * np.round(theta_rel[0] / (2.0 * math.pi))
