@@ -12,4 +12,5 @@ Public names (kept stable; other parts of the product and outside checks use the
 from .errors import ElasticaError  # noqa: F401
 from .elastica import Elastica  # noqa: F401
 from .circular_arc import CircularArc  # noqa: F401
+from .initializer import InitialGuess, initial_guess  # noqa: F401
 from .design import DesignResult, design  # noqa: F401
