@@ -306,3 +306,12 @@ def test_end_pieces_count_with_end_threshold():
     # and a low first piece
     turns, first = monotone_turns(u[::-1], 1.0, end_threshold=1e-6)
     assert len(turns) == 2 and first > 0
+
+
+@pytest.mark.parametrize("name,kind", [("nearly-straight", "line"), ("nearly-circular", "arc")])
+def test_degenerate_candidates_offered(name, kind):
+    """Nearly straight / nearly circular input: the line / arc is among the candidates."""
+    g = initial_guess(bezier_points(name, 300))
+    assert kind in g.candidate_labels
+    assert any(c.kind == kind for c in g.candidates)
+    assert len(g.candidates) == len(g.candidate_R4) == len(g.candidate_labels)
