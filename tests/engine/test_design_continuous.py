@@ -10,11 +10,14 @@ Two references:
    Measured (Fig. 5 case, L = 6): distance 0.254, 0.125, 0.062, 0.031,
    0.0154, 0.0077 for N = 16 … 512 — first order in 1/N.  A likely
    reason: the given angles fix whole straight end links of length l, and
-   (1) sums β·l over the N joints while the polyline has N + 1 links.  The multipliers converge as
-   well: second order in the Fig. 5 case (λ₁ − λ₁^cont: 2.4e-4, 5.9e-5,
+   (1) sums β·l over the N joints while the polyline has N + 1 links.
+   The multipliers converge as well: second order in the Fig. 5 case (λ₁ − λ₁^cont: 2.4e-4, 5.9e-5,
    1.5e-5 for N = 64, 128, 256), first order in the second case.
 2. The engine's continuous ``fit`` (lead's module) with fixed end points and
-   tangents, fitted to the design's vertices.
+   tangents (the given angles), fitted to the design's vertices.  Measured
+   max_distance (Fig. 5 case): 0.408, 0.176, 0.083, 0.040, 0.020 for
+   N = 8 … 128; (Ψ₀ = 135°, Ψ_N = −90°, L = 10): 0.885, 0.300, 0.143,
+   0.068, 0.033.
 """
 
 import math
@@ -93,6 +96,8 @@ def _lead_fit():
     except ImportError as exc:
         pytest.skip("freecad_elastica.engine.fit (the lead's continuous fit) is not importable "
                     "yet: %s" % exc)
+    if not callable(fit):           # the submodule engine/fit.py, before __init__ exports fit()
+        fit = fit.fit
     return fit
 
 
@@ -100,9 +105,10 @@ def _lead_fit():
 def test_continuous_fit_to_design_shrinks_with_N(p0, pN, L):
     fit = _lead_fit()
     dist = []
-    for N in (16, 32, 64):
+    for N in (16, 64):              # the fit takes seconds; two sizes show the trend
         r = design((0, 0), p0, (L, 0), pN, N, beta=1.0)
         fr = fit(r.points, fix_endpoints=True, fix_tangents=True, tangents=(p0, pN))
+        assert fr.converged, fr.message
         dist.append(fr.max_distance)
-    assert dist[-1] < dist[0] / 2.5, dist
-    assert dist[-1] < 0.02 * L, dist
+    assert dist[-1] < dist[0] / 3.0, dist       # first order: 0.176 → 0.040 measured
+    assert dist[-1] < 0.01 * L, dist

@@ -16,6 +16,9 @@ Decisions:
 * "Slightly less than l₀K" is a factor 1 − ``SLACK`` with SLACK = 0.02.
 * Where the two arcs would need more than the N + 1 links (short lines),
   the links are shared between the arcs in proportion to their angles.
+* When no CSC word has the asked winding (large circles, L < 4R, the case
+  the paper sets aside as "of less practical interest"), the start spreads
+  the turn evenly over the joints (:func:`spiral_angles`).
 """
 
 import math
@@ -117,8 +120,25 @@ def clc_paths(psi0, psiN, L, R):
 
 
 def shortest_clc(psi0, psiN, L, R):
-    """The shortest CSC path with the asked winding (LSL or RSR always qualifies)."""
-    return min(clc_paths(psi0, psiN, L, R), key=lambda p: p.length)
+    """The shortest CSC path with the asked winding, or None.
+
+    None happens when the circles are large against L and both arcs of the
+    one-sided words (LSL, RSR) together exceed 2π in the wrong sense; see
+    :func:`spiral_angles` for the start used then.
+    """
+    paths = clc_paths(psi0, psiN, L, R)
+    return min(paths, key=lambda p: p.length) if paths else None
+
+
+def spiral_angles(psi0, psiN, L, N, R):
+    """A start with evenly spread turns Ψ_i = Ψ₀ + (Ψ_N − Ψ₀)·i/N (an arc-like curve).
+
+    Its length is taken as the larger of 1.2·L and |Ψ_N − Ψ₀|·R (the turning
+    needs at least that much length at radius R).
+    """
+    psi = psi0 + (psiN - psi0) * np.arange(N + 1) / N
+    length = max(1.2 * L, abs(psiN - psi0) * R, R)
+    return psi, length / (N + 1)
 
 
 def clc_angles(path, N, K=None):
@@ -157,6 +177,8 @@ def min_variation_angles(psi0, psiN, L, N, R):
     next to the CLC line direction so that the winding is kept.
     """
     path = shortest_clc(psi0, psiN, L, R)
+    if path is None:
+        return spiral_angles(psi0, psiN, L, N, R)
     l0 = path.length / (N + 1)
     delta = L / (R * N) if L > 0 else l0 / R
     psi = np.full(N + 1, 0.0)

@@ -25,14 +25,16 @@ import numpy as np
 
 from .euclidean import EuclideanSystem
 from .constrained import slsqp_then_newton
-from .initial_guess import clc_angles, min_variation_angles, shortest_clc
+from .initial_guess import clc_angles, min_variation_angles, shortest_clc, spiral_angles
 from .min_variation import MinVariationSystem, SimilarityMinVariationSystem
-from .newton import newton
+from .newton import NewtonOutcome, newton
 from .similarity import SimilaritySystem
 
 #: Newton's target for max |residual|; results are accepted up to ACCEPT_TOL
 NEWTON_TOL = 1e-11
 ACCEPT_TOL = 1e-9
+#: below this K·L the turn-limited kind also tries continuation in K from K = 6/L
+K_CONTINUATION_KL = 6.0
 #: yielded by a strategy between its primary starts and its fall-backs
 FALLBACK = "fallback"
 
@@ -85,6 +87,16 @@ def _best(attempts_iter):
     return min(good, key=lambda a: a.system.energy(a.x)), tried
 
 
+def _clc_start(psi0, psiN, L, N, R):
+    """(angles, l₀, word) of the §4.1 start, or the evenly spread start when no CSC path fits."""
+    path = shortest_clc(psi0, psiN, L, R)
+    if path is None:
+        psi, l0 = spiral_angles(psi0, psiN, L, N, R)
+        return psi, l0, "spread-turn"
+    psi, l0 = clc_angles(path, N)
+    return psi, l0, "CLC (%s)" % path.word
+
+
 def _guess_radius(L, p):
     """Radius of the CLC start when the kind has no curvature limit: L/6 (K L = 6, as in Figs. 14, 16)."""
     if L > 0:
@@ -103,22 +115,57 @@ def _classical_attempts(p):
     system = _euclidean_system(p, 1.0, 1)
     base = _guess_radius(L, p)
     for f in (1.0, 0.5, 2.0, 0.25):
-        path = shortest_clc(p["psi0"], p["psiN"], L, base * f)
-        psi, l0 = clc_angles(path, N)
-        yield _run(system, psi, l0, "classical, CLC start R = %.3g" % (base * f))
+        psi, l0, what = _clc_start(p["psi0"], p["psiN"], L, N, base * f)
+        yield _run(system, psi, l0, "classical, %s start R = %.3g" % (what, base * f))
 
 
 def _turn_limited_attempts(p):
     N, L, K, m = p["N"], p["L"], p["K"], p["m"]
     system = _euclidean_system(p, K, m)
-    path = shortest_clc(p["psi0"], p["psiN"], L, 1.0 / K)
-    psi, l0 = clc_angles(path, N)
-    yield _run(system, psi, l0, "CLC (%s) start, m = %d" % (path.word, m))
+    psi, l0, what = _clc_start(p["psi0"], p["psiN"], L, N, 1.0 / K)
+    yield _run(system, psi, l0, "%s start, m = %d" % (what, m))
+    if 0.0 < K * L < 0.99 * K_CONTINUATION_KL and not p.get("from_k_continuation"):
+        yield _k_continuation(p, system)
     yield FALLBACK
-    yield from _ladder(p, path, lambda mm: _euclidean_system(p, K, mm), psi, l0)
+    yield from _ladder(p, lambda mm: _euclidean_system(p, K, mm), psi, l0)
 
 
-def _ladder(p, path, make, psi, l0):
+def _k_continuation(p, target):
+    """Continuation in K from K₀ = 6/L (circles well inside the span) down to the asked K.
+
+    When L < 4/K the CLC start may not exist with the asked winding, and the
+    answer grows loops (§4.1: "the path having to travel far away from the
+    circles").  The step in log K is halved whenever Newton fails.
+    """
+    K0, K = K_CONTINUATION_KL / p["L"], p["K"]
+    base, _ = _best(_turn_limited_attempts(dict(p, K=K0, from_k_continuation=True)))
+    label = "continuation in K from %.3g" % K0
+    if base is None:
+        return Attempt(target, np.full(p["N"] + 2, np.nan), _failed("no design at K = %.3g" % K0),
+                       label)
+    x, logk, step, solves = base.x, math.log(K0), math.log(K / K0) / 12, 0
+    while solves < 80:
+        trial = max(logk + step, math.log(K))          # K < K₀, so the steps are negative
+        system = _euclidean_system(p, math.exp(trial), p["m"])
+        out = newton(system, x, tol=NEWTON_TOL, accept=ACCEPT_TOL, n_angles=p["N"] - 1)
+        solves += 1
+        if out.converged and system.admissible(out.x) is None:
+            x, logk = out.x, trial
+            if trial == math.log(K):
+                out = newton(target, x, tol=NEWTON_TOL, accept=ACCEPT_TOL, n_angles=p["N"] - 1)
+                return Attempt(target, out.x, out, label)
+        else:
+            step /= 2
+            if abs(step) < 1e-4:
+                break
+    return Attempt(target, x, _failed("stuck at K = %.4g" % math.exp(logk)), label)
+
+
+def _failed(message):
+    return NewtonOutcome(None, math.inf, 0, False, message)
+
+
+def _ladder(p, make, psi, l0):
     """Continuation in m from m = 1, starting at the CLC guess."""
     x = None
     for mm in _m_ladder(p["m"]):
@@ -141,9 +188,8 @@ def _min_variation_attempts(p):
     R = _guess_radius(L, p)
     psi, l0 = min_variation_angles(p["psi0"], p["psiN"], L, N, R)
     yield _run(system, psi, l0, "§6.1.1 start")
-    path = shortest_clc(p["psi0"], p["psiN"], L, R)
-    psi, l0 = clc_angles(path, N)
-    yield _run(system, psi, l0, "CLC start")
+    psi, l0, what = _clc_start(p["psi0"], p["psiN"], L, N, R)
+    yield _run(system, psi, l0, "%s start" % what)
     cl = dict(p, beta=100.0 * p["alpha"] / L ** 2 if L > 0 else p["beta"])
     base, _ = _best(_classical_attempts(cl))
     if base is not None:
@@ -158,19 +204,17 @@ def _similarity_attempts(p):
     system = SimilaritySystem(N, p["psi0"], p["psiN"], p["alpha"], p["beta"], 1.0, 1)
     for f in (1.0, 0.5, 2.0, 0.25):
         # §5.1: the reach is unknown; guess L ≈ N
-        path = shortest_clc(p["psi0"], p["psiN"], float(N), f * N / 6.0)
-        psi, _ = clc_angles(path, N)
-        yield _run(system, psi, 1.0, "CLC start with L = N, R = %.3g" % (f * N / 6.0))
+        psi, _, what = _clc_start(p["psi0"], p["psiN"], float(N), N, f * N / 6.0)
+        yield _run(system, psi, 1.0, "%s start with L = N, R = %.3g" % (what, f * N / 6.0))
 
 
 def _similarity_turn_limited_attempts(p):
     N, K, m = p["N"], p["K"], p["m"]
     make = lambda mm: SimilaritySystem(N, p["psi0"], p["psiN"], p["alpha"], p["beta"], K, mm)
-    path = shortest_clc(p["psi0"], p["psiN"], float(N), 1.0 / K)
-    psi, _ = clc_angles(path, N)
-    yield _run(make(m), psi, 1.0, "CLC (%s) start with L = N, m = %d" % (path.word, m))
+    psi, _, what = _clc_start(p["psi0"], p["psiN"], float(N), N, 1.0 / K)
+    yield _run(make(m), psi, 1.0, "%s start with L = N, m = %d" % (what, m))
     yield FALLBACK
-    yield from _ladder(p, path, make, psi, 1.0)
+    yield from _ladder(p, make, psi, 1.0)
 
 
 def _similarity_min_variation_attempts(p):
@@ -179,9 +223,8 @@ def _similarity_min_variation_attempts(p):
                                           p["turns"])
     psi, _ = min_variation_angles(p["psi0"], p["psiN"], float(N), N, N / 6.0)
     yield _run(system, psi, 1.0, "§6.1.1 start with L = N")
-    path = shortest_clc(p["psi0"], p["psiN"], float(N), N / 6.0)
-    psi, _ = clc_angles(path, N)
-    yield _run(system, psi, 1.0, "CLC start with L = N")
+    psi, _, what = _clc_start(p["psi0"], p["psiN"], float(N), N, N / 6.0)
+    yield _run(system, psi, 1.0, "%s start with L = N" % what)
     base, _ = _best(_similarity_attempts(dict(p, beta=0.0, alpha=1.0)))
     if base is not None:
         psi, _, _ = base.system.unpack(base.x)
@@ -223,11 +266,13 @@ def _hints(kind, p, attempt):
         return []
     psi, _, l = attempt.system.unpack(attempt.x)
     ratio = float(np.max(np.abs(np.diff(psi)))) / (l * p["K"])
-    if ratio > 1.02:                 # 1.02^200 ≈ 52: past the limit the numbers explode
-        return ["the closest attempt turns by up to %.3g times the limit %s: the turn limit "
-                "looks impossible for these end conditions; raise K or N"
-                % (ratio, "lK" if kind == "turn_limited" else "K")]
-    return []
+    if ratio <= 1.02:                # 1.02^200 ≈ 52: past the limit the numbers explode
+        return []
+    if kind == "similarity_turn_limited":
+        return ["the closest attempt turns by up to %.3g times the limit K: the turn limit "
+                "looks impossible for these end conditions; raise K or N" % ratio]
+    return ["the closest attempt turns by up to %.3g times the limit lK (K·L = %.3g; below 4 "
+            "the answer needs loops, §4.1); try a smaller m first" % (ratio, p["K"] * p["L"])]
 
 
 def solve(kind, p):
