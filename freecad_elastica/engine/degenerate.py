@@ -44,10 +44,11 @@ ARC_STEPS = 8
 def fit_line(points):
     """The straight segment minimizing F of §4, as the k = 0 ``Elastica``."""
     pts = clean_points(points)
-    return _line_from_sample(Sample.from_points(pts))
+    return line_from_sample(Sample.from_points(pts))
 
 
-def _line_from_sample(sample):
+def line_from_sample(sample):
+    """``fit_line`` on an ``objective.Sample`` (no clean-up)."""
     w = np.sqrt(sample.weights)
     A = np.stack([np.ones_like(sample.tau), sample.tau], axis=1) * w[:, None]
     coef = np.linalg.lstsq(A, sample.points * w[:, None], rcond=None)[0]
@@ -106,13 +107,14 @@ def fit_circle_arc(points):
     Raises ``ElasticaError`` when the sample is straight (no finite circle).
     """
     pts = clean_points(points)
-    arc = _arc_from_sample(Sample.from_points(pts))
+    arc = arc_from_sample(Sample.from_points(pts))
     if arc is None:
         raise ElasticaError("the points are collinear: no circular arc fits them; use fit_line")
     return arc
 
 
-def _arc_from_sample(sample):
+def arc_from_sample(sample):
+    """``fit_circle_arc`` on an ``objective.Sample``; None when straight."""
     if _straightness(sample) <= EXACT_RTOL * sample.length:
         return None
     circle = _geometric_circle(sample)
@@ -145,12 +147,12 @@ def detect_degenerate(sample):
     """
     tol = EXACT_RTOL * sample.length
     if _straightness(sample) <= tol:
-        return _line_from_sample(sample)
+        return line_from_sample(sample)
     kasa = _kasa(sample)
     # Kåsa's algebraic circle is exact on exact arcs: far from it means no arc
     if kasa is None or np.max(np.abs(np.hypot(*(sample.points - kasa[0]).T) - kasa[1])) > 1e3 * tol:
         return None
-    arc = _arc_from_sample(sample)
+    arc = arc_from_sample(sample)
     if arc is not None and _circle_gap(arc, sample) <= tol:
         return arc
     return None

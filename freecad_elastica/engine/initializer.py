@@ -3,7 +3,7 @@
 Recipe (paper's names and numbers):
 
 1. Estimate arc length, tangents and curvature of the sample
-   (``sampled_geometry``: local cubic fits in chord length, data-driven
+   (``sampled_geometry``: local quintic fits in chord length, data-driven
    window; integrals ∫ f ds by the trapezoid rule in that arc length).
 2. Solve (3.2) for λ₁, λ₂, α: the weighted least-squares fit of
    κ ≈ λ₂x − λ₁y + α (3.1), done as a √w-scaled lstsq rather than by
@@ -47,7 +47,7 @@ from typing import Dict, List
 
 import numpy as np
 
-from .degenerate import _arc_from_sample, _line_from_sample, detect_degenerate
+from .degenerate import arc_from_sample, line_from_sample, detect_degenerate
 from .elastica import Elastica, basic_zeta
 from .errors import ElasticaError
 from .initializer_phase import counting_amplitudes, phase_by_tangent, s_from_amplitude
@@ -318,7 +318,7 @@ def _to_original(params, centre, scale):
 def _degenerate_scores(sample0):
     """The least-squares line and arc as (R4, label, curve) candidates."""
     out = []
-    for label, fit in (("line", _line_from_sample), ("arc", _arc_from_sample)):
+    for label, fit in (("line", line_from_sample), ("arc", arc_from_sample)):
         curve = fit(sample0)
         if curve is not None:
             F = objective(curve.points(sample0.tau), sample0)
@@ -331,7 +331,7 @@ def _degenerate_result(exact, sample, centre, scale):
     """The result for an exact line or arc: refit in the input's coordinates."""
     sample0 = Sample.from_points(sample.points * scale + centre)
     line = exact.k == 0
-    curve = _line_from_sample(sample0) if line else _arc_from_sample(sample0)
+    curve = line_from_sample(sample0) if line else arc_from_sample(sample0)
     R4 = r4(objective(curve.points(sample0.tau), sample0), sample0.length)
     alpha = 0.0 if line else math.copysign(1.0, curve.ell) / curve.S
     return InitialGuess(

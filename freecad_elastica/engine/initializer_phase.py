@@ -9,7 +9,9 @@ lies.  Two ways are implemented:
 ``phase_by_counting`` — the paper's way.  The monotone segments of u are
 counted, a segment only counting when its height is at least a threshold
 (the paper uses half of u_max − u_min, §4; the initializer also tries a
-tiny threshold, i.e. all oscillations, Fig. 6 left against right).  Values
+tiny threshold, i.e. all oscillations, Fig. 6 left against right, and the
+paper's threshold inside with low end pieces counted, since the first and
+last segments of a curve are only parts of an oscillation).  Values
 outside [u_min, u_max] are clipped (Fig. 6), which is the paper's clipping
 of the right-hand side of (3.9) to [−1, 1], resp. [√(1 − 1/k²), 1].
 
@@ -103,8 +105,11 @@ def monotone_turns(u, threshold, end_threshold=None):
     u = np.asarray(u, dtype=float)
     n = len(u)
     d = np.sign(np.diff(u))
-    # only local extrema (and the ends) can be turning points
-    cand = np.concatenate([[0], np.flatnonzero(d[1:] * d[:-1] < 0) + 1, [n - 1]])
+    # only local extrema (and the ends) can be turning points; steps of exactly
+    # zero (a flat top sampled symmetrically) must not hide an extremum
+    moves = np.flatnonzero(d)
+    flips = moves[np.flatnonzero(d[moves][1:] != d[moves][:-1])] + 1
+    cand = np.concatenate([[0], flips, [n - 1]])
     direction, hi, lo, ext, first = 0, 0, 0, 0, 0
     turns = []
     for i in cand[1:]:

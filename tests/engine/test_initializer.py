@@ -315,3 +315,31 @@ def test_degenerate_candidates_offered(name, kind):
     assert kind in g.candidate_labels
     assert any(c.kind == kind for c in g.candidates)
     assert len(g.candidates) == len(g.candidate_R4) == len(g.candidate_labels)
+
+
+def _cn(s, k):
+    """cn(s, k) from SciPy (m = k²), with cn(s, k) = dn(ks, 1/k) for k > 1 (App. A)."""
+    if k < 1:
+        return ellipj(s, k * k)[1]
+    return ellipj(k * s, 1.0 / k ** 2)[2]
+
+
+@pytest.mark.parametrize("k", [0.6, 1.4])
+@pytest.mark.parametrize("s0_frac", [0.1, 0.35, 0.6, 0.9])
+def test_counting_branches_recover_s0_and_ell(k, s0_frac):
+    """The segment formulas after (3.9), decreasing and increasing starts, on exact u.
+
+    The recovered s₀ may differ from the truth by whole periods (same curve);
+    ℓ must be exact.
+    """
+    from freecad_elastica.engine.initializer_phase import phase_by_counting
+    P, S = period(k), 1.7
+    s0, ell = s0_frac * P, 1.3 * P
+    s = s0 + ell * np.linspace(0, 1, 3000)
+    u = -2 * k * S * (1 - _cn(s, k))            # u_max = 0
+    cn_min = -1.0 if k < 1 else math.sqrt(1 - 1 / k ** 2)
+    u_min = -2 * k * S * (1 - cn_min)
+    r0, r1, _ = phase_by_counting(u, u_min, 0.0, k, S, 1e-9)
+    assert r1 - r0 == pytest.approx(ell, abs=1e-6)
+    shift = (r0 - s0) / P
+    assert shift == pytest.approx(round(shift), abs=1e-6)
