@@ -60,7 +60,7 @@ def options(**given):
 def _engine_function(name, module):
     """engine.<name>, or the submodule's while the package does not export it yet."""
     func = getattr(engine, name, None)
-    if func is None:
+    if not callable(func):  # absent, or the submodule of the same name
         import importlib
         func = getattr(importlib.import_module(module, __package__), name)
     return func
@@ -153,7 +153,7 @@ def result_values(result, deviation):
     k = getattr(el, "k", 0.0)
     k = ARC_K if (k is not None and math.isinf(float(k))) else _finite(k or 0.0)
     res = getattr(result, "residuals", None) or {}
-    length = getattr(result, "length", 0.0) or getattr(el, "length", 0.0)
+    length = getattr(el, "length", 0.0)  # the fitted curve's, not the input's
     if callable(length):  # the discrete model's length(N)
         length = length(len(result.points))
     vals = {

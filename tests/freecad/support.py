@@ -80,6 +80,18 @@ def sketch_state(sk):
     return (geo, tuple(sk.Placement.toMatrix().A), sk.ConstraintCount, sk.Label)
 
 
+def engine_fit(points, **kw):
+    """The real engine's continuous fit (engine.fit)."""
+    from freecad_elastica.app.fitting import _engine_function
+    return _engine_function("fit", "..engine.fit")(points, **kw)
+
+
+def engine_fit_discrete(points, N=None, **kw):
+    """The real engine's discrete fit (engine.fit_discrete)."""
+    from freecad_elastica.app.fitting import _engine_function
+    return _engine_function("fit_discrete", "..engine.discrete.fit")(points, N, **kw)
+
+
 def elastica_points(result, n=4001):
     """Dense points (n, 2) of the engine's fitted curve in plane coordinates."""
     el = result.elastica

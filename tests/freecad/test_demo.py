@@ -6,10 +6,9 @@ import subprocess
 import tempfile
 import unittest
 
-from freecad_elastica import engine
 from freecad_elastica.app import edges_in
 
-from .support import App, ROOT, distance_curve_elastica
+from .support import App, ROOT, distance_curve_elastica, engine_fit
 
 FREECADCMD = shutil.which("freecadcmd")
 
@@ -35,7 +34,7 @@ class TestDemo(unittest.TestCase):
                 sketch = fit.Source[0]
                 self.assertEqual(fit.Status[:2], "ok")
                 curve = edges_in.planar_curve(sketch, (), fit.Samples)
-                ref = engine.fit(curve.points)
+                ref = engine_fit(curve.points)
                 # the saved shape, before any recompute, follows the engine's elastica
                 self.assertLessEqual(distance_curve_elastica(fit.Shape.Edges[0], ref,
                                                              curve.placement), fit.Tolerance)

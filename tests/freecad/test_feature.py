@@ -4,26 +4,24 @@ import math
 import os
 import tempfile
 
-import numpy as np
-
 import freecad_elastica
-from freecad_elastica import engine
 from freecad_elastica.app import edges_in
 
 from .support import (App, Part, V, DocTestCase, S_BEZIER, bezier_bspline, bezier_sketch,
-                      distance_curve_elastica, float_properties, sketch_state, tilted)
+                      distance_curve_elastica, engine_fit, float_properties, sketch_state, tilted)
 
 PARAMS = ("k", "s0", "ell", "S", "phi", "x0", "y0")
 
 
-def engine_fit(sketch, samples=100, **kw):
+def sketch_fit(sketch, samples=100, **kw):
+    """The engine's own fit of the samples the feature takes (independent path)."""
     curve = edges_in.planar_curve(sketch, (), samples)
-    return engine.fit(curve.points, **kw), curve.placement
+    return engine_fit(curve.points, **kw), curve.placement
 
 
 class TestElasticaFit(DocTestCase):
     def check_against_engine(self, fit, sketch):
-        ref, placement = engine_fit(sketch, fit.Samples)
+        ref, placement = sketch_fit(sketch, fit.Samples)
         el = ref.elastica
         for name in PARAMS:
             want = getattr(el, name)
@@ -115,7 +113,7 @@ class TestElasticaFit(DocTestCase):
         self.assertEqual(fit.Status[:2], "ok")
         self.assertLessEqual(fit.Deviation, 1e-3)
         curve = edges_in.planar_curve(feat, ["Edge1"], 100)
-        ref = engine.fit(curve.points)
+        ref = engine_fit(curve.points)
         self.assertLessEqual(distance_curve_elastica(fit.Shape.Edges[0], ref, curve.placement), 1e-3)
 
     def test_discrete_feature(self):

@@ -10,17 +10,17 @@ import math
 import numpy as np
 
 import freecad_elastica
-from freecad_elastica import engine
 from freecad_elastica.app import edges_in
 
 from .support import (App, Part, V, DocTestCase, S_BEZIER, bezier_bspline, bezier_sketch,
-                      chain_sketch, distance_curve_elastica, sketch_state, tilted)
+                      chain_sketch, distance_curve_elastica, engine_fit, engine_fit_discrete,
+                      sketch_state, tilted)
 
 
 def reference(source, subnames=(), samples=100, **kw):
     """The engine's continuous fit of the same samples, called directly."""
     curve = edges_in.planar_curve(source, subnames, samples)
-    return engine.fit(curve.points, **kw), curve.placement
+    return engine_fit(curve.points, **kw), curve.placement
 
 
 class TestFitSketch(DocTestCase):
@@ -133,8 +133,7 @@ class TestDiscrete(DocTestCase):
         before = sketch_state(sk)
         out = freecad_elastica.fit_sketch(sk, model="discrete", samples=40, output="both")
         curve = edges_in.planar_curve(sk, (), 40)
-        ref = engine.fit_discrete(curve.points) if hasattr(engine, "fit_discrete") else \
-            __import__("freecad_elastica.engine.discrete.fit", fromlist=["x"]).fit_discrete(curve.points)
+        ref = engine_fit_discrete(curve.points)
         lines = [g for g in out.Geometry if isinstance(g, Part.LineSegment)]
         verts = np.array([(l.StartPoint.x, l.StartPoint.y) for l in lines]
                          + [(lines[-1].EndPoint.x, lines[-1].EndPoint.y)])

@@ -49,7 +49,6 @@ def press(box, which):
 def main():
     from tests.freecad import support
     from freecad_elastica.app import edges_in
-    from freecad_elastica import engine
 
     check("workbench listed", "ElasticaWorkbench" in Gui.listWorkbenches())
     Gui.activateWorkbench("ElasticaWorkbench")
@@ -94,7 +93,7 @@ def main():
     check("one undo step", doc.UndoCount == undo + 1, doc.UndoCount - undo)
     check("source unchanged", support.sketch_state(sk) == before)
     curve = edges_in.planar_curve(sk, (), 100)
-    ref = engine.fit(curve.points)
+    ref = support.engine_fit(curve.points)
     out = sketches[0]
     spline = [g for g in out.Geometry if g.TypeId == "Part::GeomBSplineCurve"][0].toShape()
     spline.Placement = out.Placement
