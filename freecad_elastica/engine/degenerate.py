@@ -132,11 +132,6 @@ def arc_from_sample(sample):
                                radius * abs(omega))
 
 
-def max_distance(curve, sample):
-    """Largest distance |γ(τ_i) − x_i| over the sample (matched by parameter)."""
-    return float(np.max(np.hypot(*(curve.points(sample.tau) - sample.points).T)))
-
-
 def detect_degenerate(sample):
     """The exact line or arc through ``sample``, or None when it is neither.
 

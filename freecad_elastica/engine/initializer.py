@@ -35,6 +35,14 @@ Deliberate improvements on the paper, which follows one path:
 * Exact lines and circular arcs (λ = 0, where (3.8) divides by zero) are
   detected first and fitted exactly (``degenerate``).
 
+Measured (tests/engine/test_initializer.py's generator: exact elastica from
+the pendulum ODE, nonuniform jittered sampling, k in {0.2 … 3}, 0.3 to 2
+periods, both traversal directions): largest curve distance of the start
+≤ 4e-6·L at 1000 samples and ≤ 3e-4·L at 200 (worst case k = 0.99, two
+periods); the paper's single path (minimal height H/2, (3.10)) alone is
+off by up to 0.3·L on the same cases, because a low end piece of an exact
+elastica is not counted.
+
 The computation runs in coordinates centred at the sample's centroid and
 scaled by its chord length, so that (3.2) is well scaled for any input
 units; the reported λ₁, λ₂, α, β, u_min, u_max are converted back to the
