@@ -17,6 +17,11 @@ Recipe (paper's names and numbers):
 5. s₀, ℓ by (3.9) and segment counting with the minimal height of §4 and
    the clipping of Fig. 6 (``initializer_phase``), residual R3.
 6. Translation (x₀, y₀) by (3.10); residual R4 = √(2F/L³) (``objective``).
+   F and (3.10) use the fitted arc length of step 1 as the parameter
+   (τ = s/L) and its trapezoid weights, the parameterization the fitter
+   uses too; on clean samples it equals chord length to O(h²), and on
+   noisy, unevenly spaced ones it does not run fast where samples crowd,
+   which chord length does (each chord gains ≈ σ²/h).
 
 Deliberate improvements on the paper, which follows one path:
 
@@ -38,7 +43,7 @@ Deliberate improvements on the paper, which follows one path:
 Measured (tests/engine/test_initializer.py's generator: exact elastica from
 the pendulum ODE, nonuniform jittered sampling, k in {0.2 … 3}, 0.3 to 2
 periods, both traversal directions): largest curve distance of the start
-≤ 4e-6·L at 1000 samples and ≤ 3e-4·L at 200 (worst case k = 0.99, two
+≤ 2e-6·L at 1000 samples and ≤ 3.1e-4·L at 200 (worst case k = 0.99, two
 periods); the paper's single path (minimal height H/2, (3.10)) alone is
 off by up to 0.3·L on the same cases, because a low end piece of an exact
 elastica is not counted.
@@ -270,13 +275,16 @@ def initial_guess(points):
     """
     pts = clean_points(points)
     centre = pts.mean(axis=0)
-    sample0 = Sample.from_points(pts)
-    scale = sample0.length
-    sample = Sample.from_points((pts - centre) / scale)
-    exact = detect_degenerate(sample)
+    chord = Sample.from_points(pts)
+    scale = chord.length
+    exact = detect_degenerate(Sample.from_points((pts - centre) / scale))
     if exact is not None:
-        return _degenerate_result(exact, sample, centre, scale)
-    geo = estimate_geometry(pts).transformed(centre, scale)
+        return _degenerate_result(exact, chord)
+    geo0 = estimate_geometry(pts)
+    geo = geo0.transformed(centre, scale)
+    # candidates are scored on the fitted arc length, as the fitter does: the
+    # chord length of noisy, unevenly spaced samples runs fast where they crowd
+    sample0, sample = _arclength_sample(pts, geo0), _arclength_sample(geo.raw, geo)
     aff = affine_fit(geo)
     lam_ok = aff.lam * geo.length ** 2 > LAMBDA_TINY and np.isfinite(aff.lam)
     scored = []    # (R4, label, Elastica in the input's coordinates)
@@ -316,6 +324,12 @@ def initial_guess(points):
                      R3, branches[0] if branches else None)
 
 
+def _arclength_sample(points, geo):
+    """An ``objective.Sample`` whose parameters are the fitted arc length of ``geo``."""
+    return Sample(points=points, s=geo.s, tau=geo.s / geo.length, weights=geo.weights,
+                  length=geo.length)
+
+
 def _to_original(params, centre, scale):
     """An Elastica of normalized coordinates x_n = (x − centre)/scale, in the input's."""
     k, s0, ell, S, phi, x0, y0 = params
@@ -335,9 +349,8 @@ def _degenerate_scores(sample0):
     return out
 
 
-def _degenerate_result(exact, sample, centre, scale):
+def _degenerate_result(exact, sample0):
     """The result for an exact line or arc: refit in the input's coordinates."""
-    sample0 = Sample.from_points(sample.points * scale + centre)
     line = exact.k == 0
     curve = line_from_sample(sample0) if line else arc_from_sample(sample0)
     R4 = r4(objective(curve.points(sample0.tau), sample0), sample0.length)

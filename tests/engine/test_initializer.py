@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
+from scipy.integrate import quad, solve_ivp
 from scipy.spatial import cKDTree
 from scipy.special import ellipj, ellipk
 
@@ -217,27 +217,36 @@ def test_candidates_ranked_and_both_branches_near_one():
         assert {c.k < 1 for c in g.candidates} == {True, False}
 
 
-def _r4_direct(curve, pts):
-    """R4 = √(2F/L³) with F = ½ Σ w |γ(τ) − x|², written out here independently."""
-    d = np.hypot(*np.diff(pts, axis=0).T)
-    s = np.concatenate([[0], np.cumsum(d)])
+def _r4_exact_arclength(curve, control, t):
+    """R4 = √(2F/L³), F = ½ Σ w |γ(τ) − x|² on the Bézier's exact arc length (quadrature)."""
+    p = np.asarray(control, dtype=float)
+    q = 3 * np.diff(p, axis=0)
+
+    def speed(v):
+        d = (1 - v) ** 2 * q[0] + 2 * (1 - v) * v * q[1] + v ** 2 * q[2]
+        return math.hypot(*d)
+
+    steps = [quad(speed, a, b, epsabs=1e-12, epsrel=1e-12)[0] for a, b in zip(t[:-1], t[1:])]
+    s = np.concatenate([[0], np.cumsum(steps)])
     L = s[-1]
-    w = np.zeros(len(pts))
-    w[:-1] += d / 2
-    w[1:] += d / 2
+    w = np.zeros(len(t))
+    w[:-1] += np.diff(s) / 2
+    w[1:] += np.diff(s) / 2
+    pts = bezier_points(control, len(t))
     r = curve.points(s / L) - pts
     return math.sqrt(np.dot(w, (r * r).sum(1)) / L ** 3)
 
 
 @pytest.mark.parametrize("name", list(BEZIERS))
 def test_beziers(name):
-    """Every example Bézier: finite residuals, R4 as written in §4, direction kept."""
+    """Every example Bézier: finite residuals, R4 as written in §4 (in arc length), direction kept."""
     pts = bezier_points(name, 300)
     g = initial_guess(pts)
     for key in ("R1", "R2", "R3", "R4"):
         assert np.isfinite(g.residuals[key])
     assert 0.0 <= g.residuals["R3"] <= 1.0
-    assert g.residuals["R4"] == pytest.approx(_r4_direct(g.elastica, pts), rel=1e-6)
+    exact = _r4_exact_arclength(g.elastica, BEZIERS[name], np.linspace(0, 1, 300))
+    assert g.residuals["R4"] == pytest.approx(exact, rel=1e-5)
     assert g.residuals["R4"] < 0.05
     L = np.hypot(*np.diff(pts, axis=0).T).sum()
     start = g.elastica.points(np.array([0.0, 1.0]))
