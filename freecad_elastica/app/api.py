@@ -122,10 +122,20 @@ def write_fit_sketch(doc, fit, name="ElasticaSketch"):
     label = None
     if fit.sampled.source is not None:
         label = "%s_elastica" % fit.sampled.source.Label
+    v = fit.values()
+    if fit.options["model"] == "discrete":
+        spline = ("smooth B-spline through its %d vertices, %.2g mm from the polyline"
+                  % (len(fit.result.points), v["Deviation"]))
+    else:
+        spline = "B-spline within %.2g mm (tolerance %g)" % (v["Deviation"], fit.options["tolerance"])
+    summary = ("%s elastica: %s; samples within %.3g mm of the fit, R4 %.3g"
+               % (fit.options["model"], spline, v["FitDistance"], v["R4"]))
     with document_change(doc, "Fit Elastica sketch"):
         sketch = geometry_out.write_sketch(doc, fit.placement, fit.local_geometries(),
                                            fit.options["construction"], name, label)
+        sketch.Label2 = summary  # the tree's Description column
         sketch.recompute()
+    App.Console.PrintMessage("%s: %s\n" % (sketch.Label, summary))
     return sketch
 
 

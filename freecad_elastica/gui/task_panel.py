@@ -118,14 +118,19 @@ class FitTaskPanel:
     def show_result(self):
         v = self.fit.values()
         k = "∞ (circular arc)" if v["Kind"] == "arc" else "%.6g" % v["k"]
-        rows = [("kind", v["Kind"]), ("k", k), ("s0", "%.6g" % v["s0"]), ("ℓ", "%.6g" % v["ell"]),
-                ("S", "%.6g mm" % v["S"]), ("φ", "%.6g rad" % v["phi"]),
-                ("x0, y0", "%.6g, %.6g mm" % (v["x0"], v["y0"])),
-                ("length", "%.6g mm" % v["Length"])]
+        discrete = v["Kind"] == "discrete"
+        rows = [("kind", v["Kind"]), ("k", k)]
+        if discrete:
+            rows += [("h", "%.6g mm" % v["h"]), ("z", "%.6g" % v["z"]), ("q", "%.6g" % v["q"])]
+        else:
+            rows += [("s0", "%.6g" % v["s0"]), ("ℓ", "%.6g" % v["ell"]), ("S", "%.6g mm" % v["S"])]
+        rows += [("φ", "%.6g rad" % v["phi"]), ("x0, y0", "%.6g, %.6g mm" % (v["x0"], v["y0"])),
+                 ("length", "%.6g mm" % v["Length"])]
         rows += [(r, "%.3e" % v[r]) for r in ("R1", "R2", "R3", "R4")]
-        rows += [("samples → fit", "%.3e mm" % v["FitDistance"]),
-                 ("B-spline deviation", "%.3e mm (tolerance %.3g)"
-                  % (v["Deviation"], self.fit.options["tolerance"])),
+        spline = ("B-spline vs polyline", "%.3e mm" % v["Deviation"]) if discrete else \
+            ("B-spline deviation", "%.3e mm (tolerance %.3g)" % (v["Deviation"],
+                                                                 self.fit.options["tolerance"]))
+        rows += [("samples → fit", "%.3e mm" % v["FitDistance"]), spline,
                  ("iterations", "%d%s" % (v["Iterations"], "" if v["Converged"] else " (not converged)"))]
         body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (html.escape(a), html.escape(b))
                        for a, b in rows)

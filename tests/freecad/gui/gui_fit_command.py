@@ -130,6 +130,26 @@ def main():
     press(buttons, "Ok")
     check("edit applied", fit.Samples == 60 and fit.Status.startswith("ok"), fit.Status)
 
+    # Fit Discrete Elastica: a sketch holding the polyline (its natural form) and the B-spline
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(sk)
+    settle()
+    names = set(o.Name for o in doc.Objects)
+    Gui.runCommand("Elastica_FitDiscreteElastica")
+    settle()
+    form, buttons = panel_widgets()
+    QtGui = __import__("PySide").QtGui
+    form.findChild(QtGui.QComboBox, "createBox").setCurrentIndex(1)  # sketch only
+    press(buttons, "Ok")
+    new = [doc.getObject(n) for n in set(o.Name for o in doc.Objects) - names]
+    check("discrete: one new sketch", len(new) == 1 and new[0].TypeId == "Sketcher::SketchObject")
+    dref = support.engine_fit_discrete(curve.points)
+    segs = [g for g in new[0].Geometry if g.TypeId == "Part::GeomLineSegment"]
+    import numpy as np
+    verts = np.array([(g.StartPoint.x, g.StartPoint.y) for g in segs] + [(segs[-1].EndPoint.x, segs[-1].EndPoint.y)])
+    check("discrete: polyline is the engine's", verts.shape == dref.points.shape
+          and np.abs(verts - dref.points).max() < 1e-7, verts.shape)
+
     os.makedirs(OUT, exist_ok=True)
     Gui.SendMsgToActiveView("ViewFit")
     settle(10)
