@@ -6,4 +6,7 @@
 * :func:`fit_discrete` — the L² fit (4.1) by NLopt SLSQP with variable projection.
 """
 
+from .fit import fit_discrete  # noqa: F401
+from .initializer import discrete_initial_guess  # noqa: F401
 from .model import DiscreteElastica  # noqa: F401
+from .resample import resample_equal_chords  # noqa: F401

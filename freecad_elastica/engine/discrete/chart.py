@@ -23,6 +23,8 @@ from ..slsqp import minimize
 #: bounds on (c·ℓ, c·q_mid, k): loose, only to keep SLSQP in meaningful territory
 LOWER = np.array([-1e4, -1e5, 0.0])
 UPPER = np.array([1e4, 1e5, 1e3])
+#: Newton steps allowed for the turning condition (it converges in a handful when it does)
+NEWTON_ITERATIONS = 20
 
 
 class Chart:
@@ -33,6 +35,7 @@ class Chart:
         self.m = red.N - 1
         self.n_eq = red.n_eq
         self.lower, self.upper = LOWER, UPPER
+        self._turnings = {}
 
     def shape_of(self, x):
         x = np.asarray(x, dtype=float)
@@ -60,6 +63,22 @@ class Chart:
     def constraints(self, x):
         c, J = self.red.constraints(self.shape_of(x))
         return c, J @ self.ds_dx(x)
+
+    def turning(self, x):
+        """The turning condition and its gradient in x (see :meth:`.varpro.Reduced.turning`).
+
+        Remembered per point: Newton's last iterate is asked for again by the implicit
+        gradient, and each evaluation of the elliptic functions has a fixed cost.
+        """
+        key = (float(x[0]), float(x[1]), float(x[2]))
+        hit = self._turnings.get(key)
+        if hit is None:
+            c, g = self.red.turning(self.shape_of(x))
+            hit = (c, g @ self.ds_dx(x))
+            if len(self._turnings) > 5000:
+                self._turnings.clear()
+            self._turnings[key] = hit
+        return hit
 
     def gn_diag(self, x):
         D = self.ds_dx(x)
@@ -89,14 +108,14 @@ class TurningEliminated:
 
     def _newton(self, y, x0):
         x0 = 0.0 if x0 is None else float(x0)
-        for _ in range(60):
+        for _ in range(NEWTON_ITERATIONS):
             x = np.array([x0, y[0], y[1]])
             try:
-                c, J = self.chart.constraints(x)
+                g, grad = self.chart.turning(x)
             except (ValueError, ElasticaError):
                 return None
-            g, dg = c[0], J[0, 0]
-            if abs(g) <= 1e-13:
+            dg = grad[0]
+            if abs(g) <= 1e-12:
                 return x0
             if not (math.isfinite(g) and math.isfinite(dg)) or dg == 0.0:
                 return None
@@ -128,8 +147,8 @@ class TurningEliminated:
 
     def _implicit(self, x, grad_x):
         """d/dy of a function of x(y) with x₀ from the turning condition."""
-        _, J = self.chart.constraints(x)
-        dx0_dy = -J[0, 1:] / J[0, 0]
+        _, t = self.chart.turning(x)
+        dx0_dy = -t[1:] / t[0]
         return grad_x[..., 1:] + grad_x[..., :1] * dx0_dy
 
     def objective(self, y):
@@ -150,8 +169,8 @@ class TurningEliminated:
         x = self.full_x(y)
         if x is None:
             return np.ones(2)
-        _, J = self.chart.constraints(x)
-        T = np.vstack([-J[0, 1:] / J[0, 0], np.eye(2)])  # dx/dy
+        _, t = self.chart.turning(x)
+        T = np.vstack([-t[1:] / t[0], np.eye(2)])  # dx/dy
         D = self.chart.ds_dx(x) @ T
         return np.diag(D.T @ self.chart.red.gauss_newton(self.chart.shape_of(x)) @ D)
 

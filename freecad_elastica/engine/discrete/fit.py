@@ -40,12 +40,14 @@ from .varpro import Reduced
 EXTRA_K = (0.97, 1.03)
 #: full SLSQP runs from the best this many polished starts
 RUNS = 2
+#: fresh SLSQP runs allowed when a full run ends unconverged
+RESTARTS = 2
 #: evaluations of the short polish given to every start
 POLISH_EVAL = 60
 #: shapes kept from the turning scan
 SCAN_KEEP = 6
 #: tolerance on the tangent constraints (radians) given to NLopt
-EQ_TOL = 1e-10
+EQ_TOL = 1e-12
 MAX_EVAL = 600
 #: SLSQP's stopping tolerances (relative change of ℒ, of the variables)
 FTOL_REL = 1e-13
@@ -95,13 +97,20 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
     polished.sort(key=lambda pair: _rank(pair[0]))
     runs = []
     for out, problem in polished[:RUNS]:
-        y0 = problem.x_of(out.x)
-        if y0 is None:
-            runs.append(out)
-            continue
-        full = _run(problem, y0, MAX_EVAL)
-        evaluations += full.evaluations
-        runs.append(full if _rank(full) <= _rank(out) else out)
+        # restarts renew SLSQP's quasi-Newton model, alternating the formulations: the
+        # explicit constraint can creep along a flat valley that the elimination crosses
+        order = problems[problems.index(problem):] + problems[:problems.index(problem)]
+        for attempt in range(RESTARTS + 1):
+            current = order[attempt % len(order)]
+            y0 = current.x_of(out.x)
+            if y0 is None:
+                continue
+            full = _run(current, y0, MAX_EVAL)
+            evaluations += full.evaluations
+            out = full if _rank(full) <= _rank(out) else out
+            if out.converged:
+                break
+        runs.append(out)
     runs = [r for r in runs if np.isfinite(r.f)]
     if not runs:
         raise ElasticaError("the discrete fit found no usable elastica for this input")

@@ -43,7 +43,8 @@ FLAT_LAMBDA = 1e-6
 
 @dataclasses.dataclass
 class DiscreteStart:
-    """What the initializer found: the start elastica (input units), R1–R4, and its shape."""
+    """What the initializer found: the start elastica (input units), R1–R4, its shape, and
+    the affine fit (5.13): φ, λ = μ/A and α (input units: 1/length², 1/length)."""
 
     elastica: DiscreteElastica
     residuals: dict
@@ -51,6 +52,8 @@ class DiscreteStart:
     q: float
     k: float
     phi: float
+    mu_over_A: float = 0.0
+    alpha: float = 0.0
 
 
 def discrete_objective(points, target, h):
@@ -104,7 +107,8 @@ def discrete_initial_guess(points, *, k_override=None):
     start = DiscreteElastica(c[0] + L * start_n.x0, c[1] + L * start_n.y0, L * h, phi,
                              start_n.z / L, q, k)
     return DiscreteStart(elastica=start, residuals={"R1": R1, "R2": R2, "R3": R3, "R4": R4},
-                         omega=omega, q=q, k=k, phi=phi)
+                         omega=omega, q=q, k=k, phi=phi, mu_over_A=lam / L ** 2,
+                         alpha=(alpha - lam * (c[0] * math.sin(phi) - c[1] * math.cos(phi)) / L) / L)
 
 
 def _flat_start(psi, turn):

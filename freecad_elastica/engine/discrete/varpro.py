@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 
+from .potential import theta_partials
 from .shape import shape_frame
 
 MODES = ("free", "endpoints", "tangents", "both")
@@ -103,6 +104,14 @@ class Reduced:
             coef, *_ = np.linalg.lstsq(B, J, rcond=None)
             J = J - B @ coef
         return np.real(J.conj().T @ J)
+
+    def turning(self, s):
+        """(θ̃_{N−1} − θ̃₀ − Δτ, its gradient in s) from the two end vertices alone (cheap)."""
+        u = np.array([s[1], s[1] + s[0] * (self.N - 1)])
+        th, th_u, th_k = theta_partials(u, s[2])
+        m = self.N - 1
+        grad = 2.0 * np.array([th_u[1] * m, th_u[1] - th_u[0], th_k[1] - th_k[0]])
+        return 2.0 * (th[1] - th[0]) - self.dtau, grad
 
     def constraints(self, s):
         """(c, ∂c/∂s) of the mode's tangent conditions (shape (n_eq,), (n_eq, 3))."""
