@@ -230,6 +230,16 @@ def _level(c, xy, m, noise=None):
     return _Level(m, coef, h, d1, speed, kappa, noise * gain / speed ** 2, noise)
 
 
+def _arc_length(c, lv):
+    """∫|x'(c)| dc by Simpson on every interval (ends, and midpoint as the mean of both fits)."""
+    dc = np.diff(c)
+    fwd, _ = _derivatives(lv.coef[:-1], lv.h[:-1], zeta=0.5 * dc / lv.h[:-1])
+    bwd, _ = _derivatives(lv.coef[1:], lv.h[1:], zeta=-0.5 * dc / lv.h[1:])
+    vmid = 0.5 * (np.hypot(*fwd.T) + np.hypot(*bwd.T))
+    ds = dc / 6.0 * (lv.speed[:-1] + 4.0 * vmid + lv.speed[1:])
+    return np.concatenate([[0.0], np.cumsum(ds)])
+
+
 def estimate_geometry(points, *, half_window=None):
     """Estimate arc length, tangents and curvature of the ordered sample ``points``.
 
@@ -262,16 +272,10 @@ def estimate_geometry(points, *, half_window=None):
             break
         levels.append(wider)
     lv = levels[-1]
-    coef, h, speed, d1 = lv.coef, lv.h, lv.speed, lv.d1
-    # Simpson on each interval: speed at both ends and at the midpoint (mean of the two fits)
-    dc = np.diff(c)
-    fwd, _ = _derivatives(coef[:-1], h[:-1], zeta=0.5 * dc / h[:-1])
-    bwd, _ = _derivatives(coef[1:], h[1:], zeta=-0.5 * dc / h[1:])
-    vmid = 0.5 * (np.hypot(*fwd.T) + np.hypot(*bwd.T))
-    ds = dc / 6.0 * (speed[:-1] + 4.0 * vmid + speed[1:])
-    s = np.concatenate([[0.0], np.cumsum(ds)])
+    s = _arc_length(c, lv)
+    speed, d1 = lv.speed, lv.d1
     tangent = d1 / speed[:, None]
     theta = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
-    return SampledGeometry(raw=xy, points=coef[:, 0, :].copy(), s=s,
+    return SampledGeometry(raw=xy, points=lv.coef[:, 0, :].copy(), s=s,
                            weights=trapezoid_weights(s), tangent=tangent, theta=theta,
                            curvature=lv.kappa, noise=noise, half_window=int(lv.m))
