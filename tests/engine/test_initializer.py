@@ -352,3 +352,22 @@ def test_counting_branches_recover_s0_and_ell(k, s0_frac):
     assert r1 - r0 == pytest.approx(ell, abs=1e-6)
     shift = (r0 - s0) / P
     assert shift == pytest.approx(round(shift), abs=1e-6)
+
+
+def test_crowded_noisy_samples_scored_in_arc_length():
+    """700 of 1000 samples crowd into a tenth of the curve, noise 1e-4·L.
+
+    The crowded chords are inflated by the noise (chord length +8 %), so
+    scoring candidates with chord parameters would pull the start away
+    (measured 2.0e-2·L); on the fitted arc length it stays within 1e-2·L
+    (measured 5.9e-3·L; evenly spaced, the same noise gives 8e-4·L).
+    """
+    k, s0, ell, S, phi, b = 0.8, 0.2, 1.0 * period(0.8), 5.0, 0.3, np.zeros(2)
+    L = abs(ell) * S
+    rng = np.random.default_rng(3)
+    t = np.sort(np.r_[np.linspace(0, 1, 300), rng.uniform(0.4, 0.5, 700)])
+    noise = 1e-4 * L * np.random.default_rng(5).standard_normal((len(t), 2))
+    g = initial_guess(exact_points(k, s0, ell, S, phi, b, t) + noise)
+    dense = np.linspace(0, 1, 4001)
+    err = curve_distance(exact_points(k, s0, ell, S, phi, b, dense), g.elastica.points(dense))
+    assert err / L < 1e-2
