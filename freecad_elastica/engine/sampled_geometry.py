@@ -17,9 +17,10 @@ Method (local weighted polynomial regression in arc length):
   κ = (x'y'' − y'x'')/|x'|³ and the speed |x'(c)|.  Because the fit is in c,
   nonuniform spacing costs nothing.  On clean samples the errors fall like
   h⁴ or faster (measured on a nonuniformly sampled cubic Bézier, 200
-  samples: arc length 2e-9·L, tangent angle 8e-8 rad, curvature 4e-5 of
-  max |κ|; each halving of h cuts them by ≥ 16); the test suite checks
-  the accuracy and an order of at least 2.
+  samples: arc length 4e-10·L, tangent angle 2e-8 rad, curvature 1.2e-5
+  of max |κ|; from 100 to 400 samples each halving of h cuts them by 38
+  to 65, the curvature by 16, until round-off); the test suite checks the
+  accuracy and an order of at least 2.
 * Arc length is the integral of the fitted speed, ∫|x'(c)| dc, by Simpson's
   rule on every interval (speed at both ends and at the midpoint).  The
   chord length is only O(h²), and it is inflated by noise: noise of size σ
@@ -37,6 +38,10 @@ Method (local weighted polynomial regression in arc length):
   samples): growing bias shows up as disagreement, pure noise does not.
   When the predicted curvature noise at m = 3 is below ``CLEAN_RATIO`` of
   the curvature scale max(1/L, rms κ), m = 3 is kept without trying more.
+  Windows are counted in samples, so they are narrow where samples crowd;
+  where crowded samples are also noisy (spacing ≈ noise) the chord
+  parameter is distorted there and the estimates degrade (measured in
+  tests/engine/test_initializer.py, test_crowded_noisy_samples_…).
 
 The estimates feed the linear least-squares problems (3.2) and (3.5), in
 which zero-mean noise in κ and θ does not bias the result, and on an exact
@@ -55,7 +60,7 @@ from .inputs import chord_arclength, trapezoid_weights
 DEGREE = 5
 #: smallest half-window (samples on each side)
 MIN_HALF = 3
-#: Lepski's constant: allowed rms disagreement, in units of the predicted κ noise
+#: Lepski's constant: allowed median disagreement, in units of the predicted κ noise
 LEPSKI = 2.0
 #: predicted curvature noise (fraction of the curvature scale) below which m stays minimal
 CLEAN_RATIO = 1e-6
