@@ -177,7 +177,7 @@ def min_variation_angles(psi0, psiN, L, N, R):
     next to the CLC line direction so that the winding is kept.
     """
     path = shortest_clc(psi0, psiN, L, R)
-    if path is None:
+    if path is None or not path.length > 1e-12 * R:
         return spiral_angles(psi0, psiN, L, N, R)
     l0 = path.length / (N + 1)
     delta = L / (R * N) if L > 0 else l0 / R

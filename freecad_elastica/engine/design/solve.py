@@ -34,6 +34,7 @@ from .similarity import SimilaritySystem
 NEWTON_TOL = 1e-11
 ACCEPT_TOL = 1e-9
 #: below this K·L the turn-limited kind also tries continuation in K from K = 6/L
+#: (as a primary start when K·L < 4, else as a fall-back)
 K_CONTINUATION_KL = 6.0
 #: yielded by a strategy between its primary starts and its fall-backs
 FALLBACK = "fallback"
@@ -90,7 +91,7 @@ def _best(attempts_iter):
 def _clc_start(psi0, psiN, L, N, R):
     """(angles, l₀, word) of the §4.1 start, or the evenly spread start when no CSC path fits."""
     path = shortest_clc(psi0, psiN, L, R)
-    if path is None:
+    if path is None or not path.length > 1e-12 * R:     # no CSC path, or the empty one
         psi, l0 = spiral_angles(psi0, psiN, L, N, R)
         return psi, l0, "spread-turn"
     psi, l0 = clc_angles(path, N)
@@ -124,10 +125,15 @@ def _turn_limited_attempts(p):
     system = _euclidean_system(p, K, m)
     psi, l0, what = _clc_start(p["psi0"], p["psiN"], L, N, 1.0 / K)
     yield _run(system, psi, l0, "%s start, m = %d" % (what, m))
-    if 0.0 < K * L < 0.99 * K_CONTINUATION_KL and not p.get("from_k_continuation"):
+    kc = 0.0 < K * L < 0.99 * K_CONTINUATION_KL and not p.get("from_k_continuation")
+    if kc and K * L < 4.0:
+        # L < 4R: the circles may meet and the CLC start be far off (§4.1); the branch
+        # followed from K = 6/L is often lower in energy, so it competes from the start
         yield _k_continuation(p, system)
     yield FALLBACK
     yield from _ladder(p, lambda mm: _euclidean_system(p, K, mm), psi, l0)
+    if kc and K * L >= 4.0:
+        yield _k_continuation(p, system)
 
 
 def _k_continuation(p, target):
@@ -262,9 +268,12 @@ def _slsqp_fallback(target, tried):
 
 def _hints(kind, p, attempt):
     """Why the failure is likely, read off the closest attempt."""
+    psi, _, l = attempt.system.unpack(attempt.x)
+    if p["beta"] == 0.0 and kind in ("classical", "turn_limited", "min_variation"):
+        return ["β = 0 leaves the length free of cost, and the energy can fall for ever as the "
+                "curve grows (l reached %.3g); give β > 0" % l]
     if kind not in ("turn_limited", "similarity_turn_limited"):
         return []
-    psi, _, l = attempt.system.unpack(attempt.x)
     ratio = float(np.max(np.abs(np.diff(psi)))) / (l * p["K"])
     if ratio <= 1.02:                # 1.02^200 ≈ 52: past the limit the numbers explode
         return []
