@@ -371,3 +371,18 @@ def test_crowded_noisy_samples_scored_in_arc_length():
     dense = np.linspace(0, 1, 4001)
     err = curve_distance(exact_points(k, s0, ell, S, phi, b, dense), g.elastica.points(dense))
     assert err / L < 1e-2
+
+
+def test_similarity_equivariance():
+    """Scaling, rotating and moving the input moves the start the same way (any units)."""
+    pts = bezier_points("S-asymmetric", 400)
+    g = initial_guess(pts)
+    a, ang, shift = 1234.5, 2.1, np.array([-3e4, 7e3])
+    R = np.array([[math.cos(ang), -math.sin(ang)], [math.sin(ang), math.cos(ang)]])
+    h = initial_guess(a * pts @ R.T + shift)
+    t = np.linspace(0, 1, 500)
+    moved = a * g.elastica.points(t) @ R.T + shift
+    L = a * np.hypot(*np.diff(pts, axis=0).T).sum()
+    assert np.max(np.hypot(*(h.elastica.points(t) - moved).T)) < 1e-8 * L
+    assert h.k == pytest.approx(g.k, rel=1e-8)
+    assert h.residuals["R4"] == pytest.approx(g.residuals["R4"], rel=1e-6)
