@@ -112,3 +112,19 @@ def test_m100_design_approaches_clc_as_N_grows(name):
     r300 = design((0, 0), p0, (L, 0), pN, 256, kind="turn_limited", K=K, m=300, beta=1.0)
     assert r300.converged, r300.message
     assert hausdorff(r300.points, ref) < 0.7 * dist[-1]
+
+
+def test_printed_fig11_length_formula_is_a_misprint():
+    """The decision above: the closed form after Fig. 11 is not the length of the drawn path."""
+    p0, pN, L = D(90), D(135), 12.0
+    ref, length = fig11_path(p0, pN, L)
+    b = L - R * (math.sin(p0) + math.sin(pN))
+    c = R * (math.cos(p0) + math.cos(pN))
+    e = 2 * R
+    al = math.atan((-b * c + e * math.sqrt(b * b + c * c - e * e)) / (b * b - e * e))
+    printed = R * (p0 + pN + 2 * al) + math.sqrt(
+        L * L - 2 * L * R + 2 * R * R * (3 + math.cos(p0 - pN) - 2 * math.cos(p0 + al)
+                                         - 2 * math.cos(pN + al)))
+    drawn = float(np.sum(np.hypot(*np.diff(ref, axis=0).T)))
+    assert length == pytest.approx(drawn, rel=1e-4)
+    assert abs(printed - drawn) > 1.0

@@ -81,3 +81,16 @@ def test_coincident_ends_for_euclidean_kind():
     assert r.converged, r.message
     assert tuple(r.points[-1]) == (1.0, 1.0)
     assert r.residual_norm <= 1e-9
+
+
+@pytest.mark.parametrize("kind", ["classical", "turn_limited", "min_variation"])
+def test_default_parameters_scale_with_the_span(kind):
+    """The documented defaults (β = 100α/L², K = 6/L, β = 10⁴α/L⁴) give the same shape at any L."""
+    a = design((0, 0), D(45), (10, 0), D(-135), 24, kind=kind)
+    b = design((0, 0), D(45), (250, 0), D(-135), 24, kind=kind)
+    assert a.converged and b.converged
+    assert np.allclose(b.points, 25 * a.points, atol=1e-7 * 250)
+    # and at L = 10 they are the paper's α = β = 1 (K = 0.6)
+    ref = design((0, 0), D(45), (10, 0), D(-135), 24, kind=kind, beta=1.0,
+                 **({"K": 0.6} if kind == "turn_limited" else {}))
+    assert np.allclose(ref.points, a.points, atol=1e-9)

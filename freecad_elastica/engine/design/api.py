@@ -139,12 +139,21 @@ def design(start, start_angle, end, end_angle, N, *, kind="classical", alpha=1.0
     ``kind``: "classical" (§2, energy (1), system (2)), "similarity" (§3, (3)/(4)),
     "turn_limited" (§4, (5)/(6)), "similarity_turn_limited" (§5, (7)/(8)),
     "min_variation" (§6.1, (9)/(10)), "similarity_min_variation" (§6.2, (11)/(12)).
-    Angles are in radians and not reduced modulo 2π (their difference is the
-    total turn).  See the module docstring for conventions and defaults.
+
+    ``N`` is the number of interior joints: the answer has N + 2 vertices and
+    N + 1 links.  ``start_angle`` and ``end_angle`` (radians) are the
+    directions Ψ₀, Ψ_N of the first and last *links*; they are not reduced
+    modulo 2π, their difference is the total turn.  ``alpha`` (> 0) weighs
+    bending, ``beta`` (>= 0) length or reach; ``K`` is a curvature limit
+    (turn_limited) or a turn angle per joint (similarity_turn_limited);
+    ``m`` (a positive integer) the penalty exponent; ``end_turns`` the
+    (θ₀, θ_{N+1}) of the minimum-variation kinds.  Defaults (None) are
+    chosen per kind, see the docstring of ``freecad_elastica.engine.design.api``.
 
     Returns a :class:`DesignResult`; raises :class:`ElasticaError` for bad input.
     When no start leads Newton to a solution the result has converged = False
-    and a message listing what was tried (its numbers are the best attempt).
+    and a message saying what was tried and, where it can tell, why it failed
+    (its numbers are then those of the closest attempt).
     """
     start, end = _point("start", start), _point("end", end)
     a0, a1 = _number("start_angle", start_angle), _number("end_angle", end_angle)
