@@ -31,14 +31,16 @@ def bezier(t, der=0):
     return (1 - t) * r[0] + t * r[1]
 
 
-def truth(t):
+def truth(t, with_s=True):
     d1, d2 = bezier(t, 1), bezier(t, 2)
     speed = np.hypot(*d1.T)
     kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / speed ** 3
     theta = np.unwrap(np.arctan2(d1[:, 1], d1[:, 0]))
-    s = np.array([quad(lambda v: float(np.hypot(*bezier([v], 1)[0])), 0, ti,
-                       epsabs=1e-13, epsrel=1e-13)[0] for ti in t])
-    return s, theta, kappa
+    if not with_s:
+        return None, theta, kappa
+    steps = [quad(lambda v: float(np.hypot(*bezier([v], 1)[0])), a, b,
+                  epsabs=1e-13, epsrel=1e-13)[0] for a, b in zip(t[:-1], t[1:])]
+    return np.concatenate([[0.0], np.cumsum(steps)]), theta, kappa
 
 
 def nonuniform(n):
@@ -96,7 +98,7 @@ def test_noisy_curvature_is_smoothed():
     """σ = 1e-4·L: curvature rms error a few % of max |κ| (raw second differences: ≫ 100 %)."""
     rng = np.random.default_rng(2)
     t = nonuniform(1000)
-    _, _, kappa = truth(t)
+    _, _, kappa = truth(t, with_s=False)
     pts = bezier(t) + 1e-2 * rng.standard_normal((1000, 2))
     g = estimate_geometry(pts)
     err = np.sqrt(np.mean((g.curvature - kappa) ** 2)) / np.max(np.abs(kappa))
