@@ -333,7 +333,7 @@ def _cn(s, k):
     return ellipj(k * s, 1.0 / k ** 2)[2]
 
 
-@pytest.mark.parametrize("k", [0.6, 1.4])
+@pytest.mark.parametrize("k", [0.6, 1.0, 1.4])
 @pytest.mark.parametrize("s0_frac", [0.1, 0.35, 0.6, 0.9])
 def test_counting_branches_recover_s0_and_ell(k, s0_frac):
     """The segment formulas after (3.9), decreasing and increasing starts, on exact u.
@@ -343,7 +343,7 @@ def test_counting_branches_recover_s0_and_ell(k, s0_frac):
     """
     from freecad_elastica.engine.initializer_phase import phase_by_counting
     P, S = period(k), 1.7
-    s0, ell = s0_frac * P, 1.3 * P
+    s0, ell = (s0_frac - 0.75) * P, 1.3 * P     # k = 1: starts on both sides of s = 0
     s = s0 + ell * np.linspace(0, 1, 3000)
     u = -2 * k * S * (1 - _cn(s, k))            # u_max = 0
     cn_min = -1.0 if k < 1 else math.sqrt(1 - 1 / k ** 2)
