@@ -118,6 +118,8 @@ def run(argv):
         import traceback
         traceback.print_exc()
         return 2
+    finally:
+        sys.stdout.flush()  # FreeCAD 1.0's freecadcmd drops unflushed output at sys.exit
 
 
 # plain Python runs this file as __main__, freecadcmd under its file name
