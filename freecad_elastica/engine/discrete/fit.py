@@ -15,10 +15,13 @@ Pipeline:
 Everything runs in a frame centred on the resampled polyline and scaled to unit length.
 Reported numbers (decisions): ``objective`` F = h·ℒ (ℒ of (4.1)), so that
 ``R4`` = √(2F/L³) is comparable with Brander's R4 of the continuous fit; distances are
-vertex to vertex, ‖ζₙ − γₙ‖, against the resampled input; ``gradient_norm`` is ‖∇F‖ over
+vertex to vertex, ‖ζₙ − γₙ‖, against the resampled input; ``gradient_norm`` is ‖∇F‖ (h held) over
 the seven parameters (free fit) or the reduced gradient projected on the tangent space of
 the active constraints (constrained fits); tangents are compared with the input's end
-tangents estimated by :func:`..sampled_geometry.estimate_geometry`.
+tangents estimated by :func:`..sampled_geometry.estimate_geometry`; ``iterations`` is the
+shared wrapper's count (improvements of the best feasible point) summed over the polish and
+the full runs that led to the result, ``evaluations`` counts every objective evaluation of
+every start.
 """
 
 import math
@@ -100,6 +103,7 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
         # restarts renew SLSQP's quasi-Newton model, alternating the formulations: the
         # explicit constraint can creep along a flat valley that the elimination crosses
         order = problems[problems.index(problem):] + problems[:problems.index(problem)]
+        chain = out.iterations  # iterations along the way to this run's end point
         for attempt in range(RESTARTS + 1):
             current = order[attempt % len(order)]
             y0 = current.x_of(out.x)
@@ -107,9 +111,12 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
                 continue
             full = _run(current, y0, MAX_EVAL)
             evaluations += full.evaluations
-            out = full if _rank(full) <= _rank(out) else out
+            if _rank(full) <= _rank(out):
+                chain += full.iterations
+                out = full
             if out.converged:
                 break
+        out.iterations = chain
         runs.append(out)
     runs = [r for r in runs if np.isfinite(r.f)]
     if not runs:
