@@ -183,4 +183,5 @@ def design(start, start_angle, end, end_angle, N, *, kind="classical", alpha=1.0
         raise ElasticaError("design failed for kind %r: %s" % (kind, message))
     return DesignResult(kind, params, world, angles, l * frame.scale, energy,
                         multipliers, psi, l, residual_norm, frame, converged, message,
-                        attempt.outcome.iterations)
+                        attempt.outcome.iterations,
+                        local_minimum=converged and attempt.local_minimum)

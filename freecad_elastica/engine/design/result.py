@@ -22,12 +22,15 @@ class DesignResult:
     paper_link_length : l in the paper's frame (1 for the similarity kinds).
     residual_norm : max |residual| of the kind's optimality system at the answer.
     frame : the :class:`PaperFrame` (world = origin + scale·R(rotation)·paper).
+    local_minimum : True when the Lagrangian's Hessian is positive definite on
+        the constraints' tangent space (a strict local minimum, not a saddle;
+        see :mod:`.second_order`), False otherwise (also when not converged).
     converged, message, iterations.
     """
 
     def __init__(self, kind, parameters, points, angles, link_length, energy,
                  multipliers, paper_angles, paper_link_length, residual_norm,
-                 frame, converged, message, iterations):
+                 frame, converged, message, iterations, local_minimum=False):
         self.kind, self.parameters = kind, dict(parameters)
         self.points = np.asarray(points, float)
         self.angles = np.asarray(angles, float)
@@ -40,6 +43,7 @@ class DesignResult:
         self.frame = frame
         self.converged, self.message = bool(converged), str(message)
         self.iterations = int(iterations)
+        self.local_minimum = bool(local_minimum)
 
     @property
     def N(self):
@@ -70,6 +74,7 @@ class DesignResult:
             "residual_norm": self.residual_norm,
             "frame": self.frame.to_dict(),
             "converged": self.converged,
+            "local_minimum": self.local_minimum,
             "message": self.message,
             "iterations": self.iterations,
         }

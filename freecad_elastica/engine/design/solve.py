@@ -13,7 +13,7 @@ sequence of fall-backs is tried, each one a start for the same system:
   starts by hand here, §6.1.1).
 
 Every primary start is run and the admissible solution of least energy
-wins: Newton finds stationary points, and from a poor start (the §6.1.1
+wins (strict local minima, :mod:`.second_order`, before saddles): Newton finds stationary points, and from a poor start (the §6.1.1
 start for Ψ_N = −135° in Fig. 23, say) it converges to a wiggly one of twice
 the energy.  The fall-backs (marked by ``FALLBACK`` in a strategy) run only
 when no primary start succeeded.
@@ -28,6 +28,7 @@ from .constrained import slsqp_then_newton
 from .initial_guess import clc_angles, min_variation_angles, shortest_clc, spiral_angles
 from .min_variation import MinVariationSystem, SimilarityMinVariationSystem
 from .newton import NewtonOutcome, newton
+from .second_order import is_local_minimum
 from .similarity import SimilaritySystem
 
 #: Newton's target for max |residual|; results are accepted up to ACCEPT_TOL
@@ -53,6 +54,17 @@ def _m_ladder(m):
 class Attempt:
     def __init__(self, system, x, outcome, label):
         self.system, self.x, self.outcome, self.label = system, x, outcome, label
+        self._minimum = None
+
+    @property
+    def local_minimum(self):
+        if self._minimum is None:
+            with np.errstate(all="ignore"):
+                try:
+                    self._minimum = is_local_minimum(self.system, self.x)
+                except (np.linalg.LinAlgError, ValueError):
+                    self._minimum = False
+        return self._minimum
 
     @property
     def ok(self):
@@ -85,7 +97,8 @@ def _best(attempts_iter):
     good = [a for a in tried if a.ok and vars(a.system) == vars(tried[0].system)]
     if not good:
         return None, tried
-    return min(good, key=lambda a: a.system.energy(a.x)), tried
+    # minima before saddles, then the least energy
+    return min(good, key=lambda a: (not a.local_minimum, a.system.energy(a.x))), tried
 
 
 def _clc_start(psi0, psiN, L, N, R):
