@@ -30,7 +30,7 @@ def test_json_holds_the_design(tmp_path, capsys):
     assert rc == 0
     d = json.loads(out.read_text())
     for key in ("kind", "parameters", "points", "angles", "link_length", "energy",
-                "multipliers", "converged", "message", "residual_norm"):
+                "multipliers", "converged", "message", "residual_norm", "local_minimum"):
         assert key in d, key
     assert d["kind"] == "turn_limited" and d["converged"] is True
     assert d["parameters"]["K"] == 0.4 and d["parameters"]["m"] == 100

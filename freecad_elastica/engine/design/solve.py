@@ -1,22 +1,26 @@
 """Which system, which starts, in which order: the solving strategy per kind.
 
 Every kind is solved by damped Newton (:mod:`.newton`) on the paper's
-optimality system from the paper's initial guess.  When that fails, a
-sequence of fall-backs is tried, each one a start for the same system:
+optimality system, from the paper's initial guesses first (§4.1, §5.1,
+§6.1.1) and then from others, each one a start for the same system:
 
-* turn-limited kinds (§4, §5): continuation in m — solve for m = 1, then
-  raise m geometrically towards the asked m, each solve starting from the
-  last (the paper says a good start "was especially critical" when the
-  penalty nears a barrier, §7);
-* minimum-variation kinds (§6): the classical (or similarity) design with
-  the same ends, whose angles are a smooth start (the paper had to tailor
-  starts by hand here, §6.1.1).
+* classical and similarity kinds: CLC starts of a few radii (the paper
+  solves (2) and (4) "using the technique" of the limited kinds, §2.1, §3.1);
+* minimum-variation kinds (§6): also a CLC start and the classical (or
+  similarity) design with the same ends — the paper had to tailor starts by
+  hand here (§6.1.1);
+* turn_limited with K·L < 4 (the circles may meet, §4.1): continuation in K
+  from K = 6/L.
 
 Every primary start is run and the admissible solution of least energy
-wins (strict local minima, :mod:`.second_order`, before saddles): Newton finds stationary points, and from a poor start (the §6.1.1
-start for Ψ_N = −135° in Fig. 23, say) it converges to a wiggly one of twice
-the energy.  The fall-backs (marked by ``FALLBACK`` in a strategy) run only
-when no primary start succeeded.
+wins, strict local minima (:mod:`.second_order`) before saddles: Newton
+finds stationary points, and from a poor start (the §6.1.1 start for
+Ψ_N = −135° in Fig. 23, say) it converges to a wiggly saddle of twice the
+energy.  The fall-backs (after ``FALLBACK`` in a strategy) run only when no
+primary start succeeded: continuation in m for the turn-limited kinds (the
+paper: a good start "was especially critical" near a barrier, §7), then
+continuation in K, and last SLSQP on the constrained problem
+(:mod:`.constrained`).
 """
 
 import math
