@@ -10,3 +10,4 @@ from .test_fit_output import TestFitSketch, TestFitEdge, TestDiscrete  # noqa: F
 from .test_feature import TestElasticaFit  # noqa: F401
 from .test_bad_input import TestDocumentUntouched  # noqa: F401
 from .test_comb import TestComb  # noqa: F401
+from .test_fit_output import TestPartEdgeToSketch  # noqa: F401

@@ -74,7 +74,9 @@ class TestDocumentUntouched(DocTestCase):
 
     def test_a_good_fit_is_one_undo_step(self):
         undo = self.doc.UndoCount
-        name = freecad_elastica.fit_sketch(self.sketch).Name
-        self.assertEqual(self.doc.UndoCount, undo + 1)
-        self.doc.undo()
-        self.assertIsNone(self.doc.getObject(name))
+        for make in (freecad_elastica.fit_sketch, freecad_elastica.make_fit):
+            name = make(self.sketch).Name
+            self.assertEqual(self.doc.UndoCount, undo + 1)
+            self.doc.undo()
+            self.assertIsNone(self.doc.getObject(name))
+            self.assertEqual(self.doc.UndoCount, undo)

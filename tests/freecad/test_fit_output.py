@@ -111,6 +111,30 @@ class TestFitSketch(DocTestCase):
         self.assertEqual(ends, [(0.0, 0.0), (100.0, 0.0)])
 
 
+class TestPartEdgeToSketch(DocTestCase):
+    def test_bezier_edge_of_a_part_shape(self):
+        """What the command writes for edges of a Part shape: a sketch in the edge's plane."""
+        from freecad_elastica.app import api, fitting
+        bz = Part.BezierCurve()
+        bz.setPoles([V(0, 0, 0), V(30, 40, 0), V(70, 40, 0), V(100, 0, 0)])
+        edge = bz.toShape()
+        edge.Placement = App.Placement(V(0, 5, 0), App.Rotation(V(1, 0, 0), 60))
+        feat = self.doc.addObject("Part::Feature", "Bezier")
+        feat.Shape = edge
+        self.doc.recompute()
+        poles = feat.Shape.Edges[0].Curve.getPoles()
+        fit = api.fit_planar_selection(feat, ["Edge1"], fitting.options())
+        out = api.write_fit_sketch(self.doc, fit)
+        ref = engine_fit(edges_in.planar_curve(feat, ["Edge1"], 100).points)
+        spline = [g for g in out.Geometry if isinstance(g, Part.BSplineCurve)][0].toShape()
+        spline.Placement = out.Placement
+        self.assertLessEqual(distance_curve_elastica(spline, ref, out.Placement), 1e-3)
+        # the sketch plane is the edge's plane
+        normal = out.Placement.Rotation.multVec(V(0, 0, 1))
+        self.assertAlmostEqual(abs(normal.dot(edge.Placement.Rotation.multVec(V(0, 0, 1)))), 1, 9)
+        self.assertEqual(feat.Shape.Edges[0].Curve.getPoles(), poles)  # the source is untouched
+
+
 class TestFitEdge(DocTestCase):
     def test_part_edge_no_document_change(self):
         edge = bezier_bspline(S_BEZIER).toShape()
