@@ -116,6 +116,25 @@ class TestElasticaFit(DocTestCase):
         ref = engine_fit(curve.points)
         self.assertLessEqual(distance_curve_elastica(fit.Shape.Edges[0], ref, curve.placement), 1e-3)
 
+    def test_exact_arc_and_line_conventions(self):
+        arc = self.doc.addObject("Sketcher::SketchObject", "Arc")
+        arc.addGeometry(Part.ArcOfCircle(Part.Circle(V(0, 0, 0), V(0, 0, 1), 40), 0.3, 2.2), False)
+        line = self.doc.addObject("Sketcher::SketchObject", "Line")
+        line.addGeometry(Part.LineSegment(V(5, 5, 0), V(65, 35, 0)), False)
+        self.doc.recompute()
+        fit = freecad_elastica.make_fit(arc)
+        # k = inf is stored as -1 (never inf); S is the radius, |ell| the swept angle
+        self.assertEqual((fit.Kind, fit.k), ("arc", -1.0))
+        self.assertAlmostEqual(fit.S, 40.0, places=6)
+        self.assertAlmostEqual(abs(fit.ell), 1.9, places=6)
+        self.assertAlmostEqual(fit.Length, 76.0, places=6)
+        fit = freecad_elastica.make_fit(line)
+        self.assertEqual((fit.Kind, fit.k), ("line", 0.0))
+        self.assertAlmostEqual(fit.Length, math.hypot(60, 30), places=6)
+        for obj in self.doc.Objects:
+            for name, value in float_properties(obj).items():
+                self.assertTrue(math.isfinite(value), name)
+
     def test_discrete_feature(self):
         sk = bezier_sketch(self.doc)
         fit = freecad_elastica.make_fit(sk, model="discrete", samples=30)
