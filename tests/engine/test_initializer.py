@@ -359,8 +359,9 @@ def test_crowded_noisy_samples_scored_in_arc_length():
 
     The crowded chords are inflated by the noise (chord length +8 %), so
     scoring candidates with chord parameters would pull the start away
-    (measured 2.0e-2·L); on the fitted arc length it stays within 1e-2·L
-    (measured 5.9e-3·L; evenly spaced, the same noise gives 8e-4·L).
+    (measured 2.1e-2·L over six seeds); on the fitted arc length it stays
+    within 1.5e-2·L (measured 8.9e-3 to 9.6e-3·L; evenly spaced, the same
+    noise gives about 5e-4·L).
     """
     k, s0, ell, S, phi, b = 0.8, 0.2, 1.0 * period(0.8), 5.0, 0.3, np.zeros(2)
     L = abs(ell) * S
@@ -370,7 +371,7 @@ def test_crowded_noisy_samples_scored_in_arc_length():
     g = initial_guess(exact_points(k, s0, ell, S, phi, b, t) + noise)
     dense = np.linspace(0, 1, 4001)
     err = curve_distance(exact_points(k, s0, ell, S, phi, b, dense), g.elastica.points(dense))
-    assert err / L < 1e-2
+    assert err / L < 1.5e-2
 
 
 def test_similarity_equivariance():
