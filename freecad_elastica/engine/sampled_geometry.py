@@ -41,8 +41,9 @@ Method (local weighted polynomial regression in arc length):
 * On noisy data (when the window was widened) the fit is repeated once with
   the chord length of the fitted, denoised points as the parameter: the
   raw chord length runs fast where noise is large against the spacing.
-  Over 12 noisy elastica (σ = 1e-4 and 1e-3 of L, 1000 samples, even or
-  random spacing) this cut the initializer's median distance by 1.1–2.2×.
+  On noisy elastica (3 curves × 4 seeds per setting; σ = 1e-4 and 1e-3
+  of L; 1000 samples, even or random spacing) this cut the initializer's
+  median distance to the truth by 1.2–2.2×.
   Windows are counted in samples, so they are narrow where samples crowd;
   where crowded samples are also noisy (spacing ≈ noise) the estimates
   still degrade (tests/engine/test_initializer.py, test_crowded_noisy_…).
