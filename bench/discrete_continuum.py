@@ -11,7 +11,8 @@ finely.  For growing N we report
   vertex distance to the curve (distance to the fine polyline, which is within 1e-9·L of
   the curve);
 
-each with the observed order (and the fit's parameter errors in k and in z against 1/S) log(d(N₁)/d(N₂)) / log((N₂−1)/(N₁−1)) between rows.  Both
+each with the observed order log(d(N₁)/d(N₂)) / log((N₂−1)/(N₁−1)) between rows, and the
+fit's parameter errors in k and in z against 1/S.  Both
 should approach 2: θₙ samples the continuous tangent angle at the vertices, and the link
 angle ψₙ = (θₙ + θₙ₊₁)/2 misses the chord's by O(h²).
 """

@@ -124,3 +124,36 @@ def test_bad_input_raises():
     with pytest.raises(ElasticaError, match="closed"):
         a = np.linspace(0, 2 * math.pi, 50)
         fit_discrete(np.column_stack([np.cos(a), np.sin(a)]))
+
+
+@pytest.mark.parametrize("kw", [{}, {"fix_endpoints": True},
+                                {"fix_endpoints": True, "fix_tangents": True}])
+def test_straight_line_is_fitted_exactly(kw):
+    pts = np.column_stack([np.linspace(0, 10, 30), np.linspace(0, 5, 30)])
+    r = fit_discrete(pts, **kw)
+    assert r.converged and np.max(np.hypot(*(r.points - pts).T)) < 1e-10
+
+
+def test_circular_arc_is_approached_by_large_k():
+    a = np.linspace(0, 2, 40)
+    pts = np.column_stack([3 * np.cos(a), 3 * np.sin(a)])  # equal links on a circle
+    r = fit_discrete(pts)
+    assert r.converged and r.elastica.k > 10 and r.R4 < 1e-7
+
+
+def test_similarity_invariance():
+    src = bezier_points("C-asymmetric", 50)
+    c, s = math.cos(0.7), math.sin(0.7)
+    moved = 250.0 * src @ np.array([[c, s], [-s, c]]) + np.array([1e4, -3e3])
+    a, b = fit_discrete(src), fit_discrete(moved)
+    assert b.R4 == pytest.approx(a.R4, rel=1e-6)
+    assert b.elastica.k == pytest.approx(a.elastica.k, rel=1e-6)
+    assert b.elastica.h == pytest.approx(250.0 * a.elastica.h, rel=1e-6)
+
+
+def test_noisy_input_with_default_N_still_fits():
+    rng = np.random.default_rng(0)
+    src = bezier_points("S-asymmetric", 200) + rng.normal(scale=0.3, size=(200, 2))
+    r = fit_discrete(src)  # 200 links would fold back on the noise: N is halved
+    assert r.converged and len(r.points) < 200 and r.R4 < 0.01
+    assert np.all(np.isfinite(r.points))

@@ -127,14 +127,15 @@ class TurningEliminated:
     def x_of(self, s):
         x = self.chart.x_of(s)
         x0 = self._solve_x0(x[1:], guess=x[0])
-        if x0 is None:
+        if x0 is None or self._dx0_dy(np.array([x0, x[1], x[2]])) is None:
             return None
         self._last = x0
+        self._solved[(float(x[1]), float(x[2]))] = x0
         return x[1:]
 
     def full_x(self, y):
         x0 = self._solve_x0(y)
-        if x0 is None:
+        if x0 is None or self._dx0_dy(np.array([x0, y[0], y[1]])) is None:
             return None
         self._last = x0
         return np.array([x0, y[0], y[1]])
@@ -145,11 +146,16 @@ class TurningEliminated:
             raise ElasticaError("the fixed total turning cannot be met at this shape")
         return self.chart.shape_of(x)
 
+    def _dx0_dy(self, x):
+        """∂x₀/∂y from the turning condition, or None where it does not fix x₀ (k = 0)."""
+        _, t = self.chart.turning(x)
+        if not (t[0] != 0.0 and np.all(np.isfinite(t))):
+            return None
+        return -t[1:] / t[0]
+
     def _implicit(self, x, grad_x):
         """d/dy of a function of x(y) with x₀ from the turning condition."""
-        _, t = self.chart.turning(x)
-        dx0_dy = -t[1:] / t[0]
-        return grad_x[..., 1:] + grad_x[..., :1] * dx0_dy
+        return grad_x[..., 1:] + grad_x[..., :1] * self._dx0_dy(x)
 
     def objective(self, y):
         x = self.full_x(y)
@@ -169,14 +175,14 @@ class TurningEliminated:
         x = self.full_x(y)
         if x is None:
             return np.ones(2)
-        _, t = self.chart.turning(x)
-        T = np.vstack([-t[1:] / t[0], np.eye(2)])  # dx/dy
+        T = np.vstack([self._dx0_dy(x), np.eye(2)])  # dx/dy
         D = self.chart.ds_dx(x) @ T
         return np.diag(D.T @ self.chart.red.gauss_newton(self.chart.shape_of(x)) @ D)
 
 
 def run(problem, y0, *, max_eval, eq_tol, ftol_rel, xtol_rel):
-    """One SLSQP run from y0, diagonally preconditioned; returns the outcome with x a shape.
+    """One SLSQP run from y0, diagonally preconditioned; returns the outcome with x a shape
+    (None if no point of the run maps back to a shape).
 
     SLSQP starts its quasi-Newton model from the identity, so it works in y/d with
     dᵢ = 1/√Hᵢᵢ, H the Gauss–Newton matrix at the start: every variable then has unit
@@ -197,7 +203,10 @@ def run(problem, y0, *, max_eval, eq_tol, ftol_rel, xtol_rel):
     out = minimize(fun, y0 / d, eq=eq if problem.n_eq else None, n_eq=problem.n_eq,
                    lower=problem.lower / d, upper=problem.upper / d, eq_tol=eq_tol,
                    max_eval=max_eval, ftol_rel=ftol_rel, xtol_rel=xtol_rel)
-    out.x = problem.shape_of(out.x * d)
+    try:
+        out.x = problem.shape_of(out.x * d)
+    except ElasticaError:
+        return None
     return out
 
 

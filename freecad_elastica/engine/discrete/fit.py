@@ -7,8 +7,10 @@ Pipeline:
 2. the §4.2 initializer (:mod:`.initializer`), run on the resampled polyline;
 3. SLSQP (the shared :func:`..slsqp.minimize`) over the shape (ω, q, k) alone, the
    similarity (x0, y0, h, φ) projected out exactly (:mod:`.varpro`), in the well-scaled
-   variables of :mod:`.chart` (with fixed tangents the total turning is eliminated there).  Starts: the initializer's shape, the initializer re-run
-   with k pinned just below and above 1, and the turning scan of :mod:`.starts`.  Each start
+   variables of :mod:`.chart` (with fixed tangents the total turning is eliminated there,
+   and the explicit constraint is tried as well).  Starts: the initializer's shape, the
+   initializer re-run with k pinned just below and above 1, and the turning scan of
+   :mod:`.starts`.  Each start
    gets a short polish (``POLISH_EVAL`` evaluations); the best ``RUNS`` are run to
    convergence and the best feasible end point wins.
 
@@ -93,6 +95,8 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
             if y0 is None:
                 continue  # the fixed turning cannot be met near this start
             out = _run(problem, y0, POLISH_EVAL)
+            if out is None:
+                continue
             evaluations += out.evaluations
             polished.append((out, problem))
             if out.f <= EXACT and not _rank(out)[0]:
@@ -110,6 +114,8 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
             if y0 is None:
                 continue
             full = _run(current, y0, MAX_EVAL)
+            if full is None:
+                continue
             evaluations += full.evaluations
             if _rank(full) <= _rank(out):
                 chain += full.iterations

@@ -108,7 +108,12 @@ def discrete_initial_guess(points, *, k_override=None):
                              start_n.z / L, q, k)
     return DiscreteStart(elastica=start, residuals={"R1": R1, "R2": R2, "R3": R3, "R4": R4},
                          omega=omega, q=q, k=k, phi=phi, mu_over_A=lam / L ** 2,
-                         alpha=(alpha - lam * (c[0] * math.sin(phi) - c[1] * math.cos(phi)) / L) / L)
+                         alpha=(alpha - lam * _u(c, phi) / L) / L)
+
+
+def _u(point, phi):
+    """u of (4.9) for one point."""
+    return math.sin(phi) * point[0] - math.cos(phi) * point[1]
 
 
 def _flat_start(psi, turn):

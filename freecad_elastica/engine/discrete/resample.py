@@ -9,6 +9,9 @@ input's end point itself, and every chord equals h to rounding.
 
 Default N (decision): the input's own number of points, so a polyline that already has
 equal links is returned unchanged (to rounding), and any other sample keeps its density.
+A noisy sample can double back within one chord, and then no chord puts the last point on
+the end; with the default N the resampling is retried with N halved (down to
+``MIN_DEFAULT_N``), an N the caller chose is refused with :class:`ElasticaError`.
 """
 
 import math
@@ -21,6 +24,8 @@ from ..inputs import chord_arclength, clean_points
 
 #: relative spread of link lengths under which an input counts as equal-link already
 EQUAL_LINK_RTOL = 1e-9
+#: the default N is not halved below this
+MIN_DEFAULT_N = 8
 #: chords must equal h to this relative accuracy (the contract of this module)
 CHORD_RTOL = 1e-12
 
@@ -83,8 +88,19 @@ def resample_equal_chords(points, N=None):
     no chord length puts the last point on the end (a curve folding back within a chord).
     """
     pts = clean_points(points)
-    if N is None:
-        N = len(pts)
+    if N is not None:
+        return _resample(pts, N)
+    n = len(pts)
+    while True:
+        try:
+            return _resample(pts, n)
+        except ElasticaError:
+            if n // 2 < MIN_DEFAULT_N:
+                raise
+            n //= 2
+
+
+def _resample(pts, N):
     if isinstance(N, bool) or not isinstance(N, (int, np.integer)) or N < 3:
         raise ElasticaError("the number of links' points N must be an integer >= 3, got %r" % (N,))
     N = int(N)
