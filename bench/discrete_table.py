@@ -8,6 +8,11 @@ feasible point, as counted by the shared wrapper), the evaluations over all star
 the converged flag; the wall time of the three fits last.
 
     /usr/bin/python3 bench/discrete_table.py [--samples 200] [--links N]
+    /usr/bin/python3 bench/discrete_table.py --recovery
+
+``--recovery`` prints instead the exact-recovery table: discrete elastica generated from
+known parameters (the three regimes of Graiff Zurita & Kajiwara's Fig. 1, N ∈ {20, 50, 200},
+length 5), the largest vertex distance / L of the initializer's start and of the fit.
 """
 
 import argparse
@@ -17,18 +22,49 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
-from freecad_elastica.engine import fit_discrete  # noqa: E402
+import numpy as np  # noqa: E402
+
+from freecad_elastica.engine import DiscreteElastica, fit_discrete  # noqa: E402
+from freecad_elastica.engine.discrete import discrete_initial_guess  # noqa: E402
 from freecad_elastica.engine.examples import BEZIERS, bezier_points  # noqa: E402
 
 MODES = (("free", dict()), ("fixed ends", dict(fix_endpoints=True)),
          ("fixed ends + tangents", dict(fix_endpoints=True, fix_tangents=True)))
 
 
+REGIMES = {
+    "k = 0.6 < 0.9089 (lemniscate-like)": dict(phi=0.6, z=1.3, q=0.4, k=0.6),
+    "0.9089 < k = 0.95 < 1": dict(phi=-1.1, z=1.1, q=-0.3, k=0.95),
+    "k = 1.4 > 1": dict(phi=2.0, z=0.9, q=0.2, k=1.4),
+}
+
+
+def recovery():
+    print("| regime | N | initializer: max dist / L | fit: max dist / L | converged | s |")
+    print("|---|---|---|---|---|---|")
+    for label, shape in REGIMES.items():
+        for n in (20, 50, 200):
+            e = DiscreteElastica(x0=1.0, y0=-0.5, h=5.0 / (n - 1), **shape)
+            pts = e.points(n)
+            t0 = time.perf_counter()
+            start = discrete_initial_guess(pts).elastica.points(n)
+            r = fit_discrete(pts)
+            sec = time.perf_counter() - t0
+            d0 = np.max(np.hypot(*(start - pts).T)) / 5.0
+            d1 = np.max(np.hypot(*(r.points - pts).T)) / 5.0
+            print("| %s | %d | %.2e | %.1e | %s | %.2f |"
+                  % (label, n, d0, d1, "yes" if r.converged else "**no**", sec))
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=200)
     ap.add_argument("--links", type=int, default=None, help="N (default: --samples)")
+    ap.add_argument("--recovery", action="store_true", help="the exact-recovery table")
     args = ap.parse_args(argv)
+    if args.recovery:
+        return recovery()
     head = ["#", "Bézier", "R1", "R2", "R3", "R4(p0)"]
     for label, _ in MODES:
         head += ["R4 %s" % label, "iter", "evals", "conv"]
