@@ -42,8 +42,8 @@ def test_exact_recovery_with_fixed_endpoints():
     e = exact("non-inflectional", 40)
     r = fit_discrete(e.points(40), fix_endpoints=True)
     assert np.max(np.hypot(*(r.points - e.points(40)).T)) < 1e-8 * 5.0
-    assert r.constraint_residuals["start_point"] < 1e-12 * 5.0
-    assert r.constraint_residuals["end_point"] < 1e-12 * 5.0
+    assert r.constraint_residuals["start_point"] < 1e-12  # relative to the length
+    assert r.constraint_residuals["end_point"] < 1e-12
 
 
 def test_result_is_the_shared_fit_result():
@@ -79,8 +79,9 @@ def test_twelve_beziers_free_and_fixed_endpoints(name):
     for r in (free, ends):
         assert r.converged, (name, r.message)
         assert np.all(np.isfinite(r.points)) and r.R4 < 0.05
-    assert ends.constraint_residuals["start_point"] < 1e-9 * L
-    assert ends.constraint_residuals["end_point"] < 1e-9 * L
+    assert ends.constraint_residuals["start_point"] < 1e-12
+    assert ends.constraint_residuals["end_point"] < 1e-12
+    assert np.hypot(*(ends.points[-1] - src[-1])) < 1e-12 * L
     # a constraint can only cost: the free fit must not have stopped at a worse optimum
     assert free.R4 <= ends.R4 * (1 + 1e-6)
     # the free fit beats its own start (the initializer) by the L² measure
@@ -94,8 +95,9 @@ def test_beziers_with_fixed_endpoints_and_tangents(name):
     ends = fit_discrete(src, fix_endpoints=True)
     both = fit_discrete(src, fix_endpoints=True, fix_tangents=True)
     assert both.converged, (name, both.message)
-    assert both.constraint_residuals["start_point"] < 1e-9 * L
-    assert both.constraint_residuals["end_point"] < 1e-9 * L
+    assert both.constraint_residuals["start_point"] < 1e-12
+    assert both.constraint_residuals["end_point"] < 1e-12
+    assert np.hypot(*(both.points[0] - src[0])) < 1e-12 * L
     assert both.constraint_residuals["start_tangent"] < 1e-8
     assert both.constraint_residuals["end_tangent"] < 1e-8
     assert ends.R4 <= both.R4 * (1 + 1e-6)
@@ -114,6 +116,11 @@ def test_fixed_tangents_alone():
     assert r.constraint_residuals["start_tangent"] < 1e-7
     assert r.constraint_residuals["end_tangent"] < 1e-7
     assert "start_point" not in r.constraint_residuals
+    # given tangents are met instead of the estimated ones
+    th = r.elastica.theta(len(r.points))
+    g = fit_discrete(src, fix_tangents=True, tangents=(th[0] + 0.05, th[-1] - 0.05))
+    th2 = g.elastica.theta(len(g.points))
+    assert abs(th2[0] - th[0] - 0.05) < 1e-7 and abs(th2[-1] - th[-1] + 0.05) < 1e-7
 
 
 def test_bad_input_raises():

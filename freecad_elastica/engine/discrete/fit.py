@@ -61,11 +61,15 @@ XTOL_REL = 1e-10
 EXACT = 1e-26
 
 
-def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
+def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False, tangents=None):
     """Fit a :class:`DiscreteElastica` of N vertices to ``points``; returns a :class:`FitResult`.
 
     ``fix_endpoints`` makes the first and last vertices the input's end points;
-    ``fix_tangents`` makes the end tangents θ₀, θ_{N−1} those of the input.
+    ``fix_tangents`` makes the end tangents θ₀, θ_{N−1} those of the input (estimated from
+    the sample, or ``tangents=(angle_start, angle_end)`` in radians, keeping the sample's
+    number of whole turns — as the continuous ``fit``).  ``constraint_residuals`` holds the
+    asked end conditions' errors, as in the continuous fit: end point distances divided by
+    the curve length, tangent angle errors in radians.
     """
     pts = clean_points(points)
     G, _ = resample_equal_chords(pts, N)
@@ -76,7 +80,12 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
     tau0 = dtau = 0.0
     if fix_tangents:
         theta = estimate_geometry(pts).theta
-        tau0, dtau = float(theta[0]), float(theta[-1] - theta[0])
+        tau0, tau1 = float(theta[0]), float(theta[-1])
+        if tangents is not None:
+            ta, tb = (float(v) for v in tangents)
+            tau1 = tb + 2 * math.pi * round((tau1 - tb - (tau0 - ta)) / (2 * math.pi))
+            tau0 = ta
+        dtau = tau1 - tau0
     mode = {(False, False): "free", (True, False): "endpoints",
             (False, True): "tangents", (True, True): "both"}[(bool(fix_endpoints),
                                                               bool(fix_tangents))]
@@ -85,9 +94,27 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
     # with fixed tangents both formulations run: eliminating the turning wins near circles
     # and lines, the explicit constraint on inflectional curves (where ℓ = 0 can solve it)
     problems = [TurningEliminated(red), Chart(red)] if fix_tangents else [Chart(red)]
-    starts = _starts(G, init)
+    runs, evaluations = _search(problems, _starts(G, init))
+    runs = [r for r in runs if np.isfinite(r.f)]
+    if not runs:
+        raise ElasticaError("the discrete fit found no usable elastica for this input")
+    best = min(runs, key=_rank)
+    if not best.converged:
+        # a converged run within 0.1 % of ℒ (0.05 % of R4) is the more trustworthy report: the
+        # unconverged one typically gains that by using the constraint tolerance
+        alike = [r for r in runs if r.converged and _rank(r)[0] == _rank(best)[0]
+                 and r.f <= best.f * (1.0 + 1e-3) + 1e-300]
+        best = min(alike, key=_rank) if alike else best
+    return _result(best, red, G, centre, L, init, evaluations, fix_endpoints, fix_tangents,
+                   tau0, dtau)
+
+
+def _search(problems, starts):
+    """Polish every start briefly, then run the best ``RUNS`` to convergence.
+
+    Returns the end points of the full runs and the number of evaluations spent.
+    """
     evaluations = 0
-    # short polish of every start, then full runs from the best few
     polished = []
     for problem in problems:
         for shape in starts:
@@ -111,9 +138,7 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
         for attempt in range(RESTARTS + 1):
             current = order[attempt % len(order)]
             y0 = current.x_of(out.x)
-            if y0 is None:
-                continue
-            full = _run(current, y0, MAX_EVAL)
+            full = None if y0 is None else _run(current, y0, MAX_EVAL)
             if full is None:
                 continue
             evaluations += full.evaluations
@@ -124,18 +149,7 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False):
                 break
         out.iterations = chain
         runs.append(out)
-    runs = [r for r in runs if np.isfinite(r.f)]
-    if not runs:
-        raise ElasticaError("the discrete fit found no usable elastica for this input")
-    best = min(runs, key=_rank)
-    if not best.converged:
-        # a converged run within 0.1 % of ℒ (0.05 % of R4) is the more trustworthy report: the
-        # unconverged one typically gains that by using the constraint tolerance
-        alike = [r for r in runs if r.converged and _rank(r)[0] == _rank(best)[0]
-                 and r.f <= best.f * (1.0 + 1e-3) + 1e-300]
-        best = min(alike, key=_rank) if alike else best
-    return _result(best, red, G, centre, L, init, evaluations, fix_endpoints, fix_tangents,
-                   tau0, dtau)
+    return runs, evaluations
 
 
 def _starts(G, init):
@@ -179,14 +193,14 @@ def _result(best, red, G, centre, L, init, evaluations, fix_endpoints, fix_tange
     cres = {}
     theta = el.theta(N)
     if fix_endpoints:
-        cres["start_point"] = float(d[0])
-        cres["end_point"] = float(d[-1])
+        cres["start_point"] = float(d[0] / length)
+        cres["end_point"] = float(d[-1] / length)
     if fix_tangents:
         cres["start_tangent"] = float(abs(_wrap(theta[0] - tau0)))
         cres["end_tangent"] = float(abs(_wrap(theta[-1] - tau0 - dtau)))
     violation = max(cres.values()) if cres else 0.0
     gnorm = _gradient_norm(el, G, red, s)
-    converged = bool(best.converged and (violation <= 1e-8 * max(L, 1.0)))
+    converged = bool(best.converged and violation <= 1e-8)
     return FitResult(
         elastica=el, points=pts, R4=math.sqrt(max(2.0 * F, 0.0) / length ** 3), objective=F,
         max_distance=float(d.max()), rms_distance=float(math.sqrt(np.mean(d ** 2))),

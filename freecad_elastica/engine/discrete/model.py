@@ -109,7 +109,10 @@ class DiscreteElastica:
     def conserved_quantity(self, N):
         """A of (3.10) for each pair (θₙ, θₙ₊₁), n = 0 … N−2, written for θ − φ."""
         t = self._frame(N).theta
-        return np.cos(0.5 * (t[1:] - t[:-1])) + self.epsilon() * np.cos(0.5 * (t[1:] + t[:-1]))
+        eps = self.epsilon()
+        if math.isinf(eps):
+            raise ElasticaError("A (3.10) is undefined: cn(zh, k) = -1 makes mu (3.19) infinite")
+        return np.cos(0.5 * (t[1:] - t[:-1])) + eps * np.cos(0.5 * (t[1:] + t[:-1]))
 
     def A(self):
         """The conserved quantity (3.10) (from θ₀, θ₁)."""
