@@ -42,7 +42,8 @@ class FitElastica(_FitCommand):
     icon = "FitElastica"
     menu = "Fit Elastica"
     tip = ("Fit a continuous Euler elastica to the selected sketch or planar edges "
-           "(B-splines, Béziers, lines, arcs, or a connected chain of them)")
+           "(B-splines, Béziers, lines, arcs, or a connected chain of them).\n"
+           "Select one sketch, or edges of one sketch or planar shape.")
 
 
 class FitDiscreteElastica(_FitCommand):
@@ -50,7 +51,7 @@ class FitDiscreteElastica(_FitCommand):
     icon = "FitDiscreteElastica"
     menu = "Fit Discrete Elastica"
     tip = ("Fit a discrete elastica (a polyline of equal segments) to the selected "
-           "sketch or planar edges")
+           "sketch or planar edges.\nSelect one sketch, or edges of one sketch or planar shape.")
 
 
 class ToggleComb:
