@@ -6,8 +6,8 @@ conditions are linear in (a, b), so for each constraint set (a, b) is eliminated
 
 * free:       (a, b) by complex least squares; ∇ℒ by the envelope theorem, Re Σ r̄·a·∂P.
 * endpoints:  b = G₀, a = (G_{N−1} − G₀)/P_{N−1}; ∇ℒ by the chain rule through a(s).
-* tangents:   the start tangent fixes φ = τ₀ − θ̃₀(s), (h, b) by real/complex least squares
-              (envelope again); one shape constraint θ̃_{N−1} − θ̃₀ = Δτ.
+* tangents:   the start tangent fixes φ = τ₀ − θ̃₀(s), (h ≥ 0, b) by real/complex least
+              squares (envelope again); one shape constraint θ̃_{N−1} − θ̃₀ = Δτ.
 * both:       a, b from the endpoints; constraints θ̃_{N−1} − θ̃₀ = Δτ and
               arg(a·e^{i(θ̃₀ − τ₀)}) = 0.
 
@@ -70,7 +70,8 @@ class Reduced:
             Q = rot * P
             Qc, Gc = Q - Q.mean(), G - G.mean()
             den = float(np.vdot(Qc, Qc).real)
-            h = float(np.vdot(Qc, Gc).real) / den if den > 0 else 0.0
+            # the best h >= 0 (ℒ is a convex quadratic in h; h < 0 would reverse the tangents)
+            h = max(float(np.vdot(Qc, Gc).real) / den, 0.0) if den > 0 else 0.0
             a = h * rot
             b = G.mean() - a * P.mean()
             if derivatives:  # explicit dependence of a on s through φ(s), h held (envelope)
