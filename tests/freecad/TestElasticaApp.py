@@ -9,5 +9,5 @@ from .test_inputs import TestSampling, TestRefusals  # noqa: F401
 from .test_fit_output import TestFitSketch, TestFitEdge, TestDiscrete  # noqa: F401
 from .test_feature import TestElasticaFit  # noqa: F401
 from .test_bad_input import TestDocumentUntouched  # noqa: F401
-from .test_comb import TestComb  # noqa: F401
+from .test_comb import TestComb, TestFitComb  # noqa: F401
 from .test_fit_output import TestPartEdgeToSketch  # noqa: F401

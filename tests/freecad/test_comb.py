@@ -61,3 +61,22 @@ class TestComb(DocTestCase):
                 return np.full(np.shape(t), 1 / 20)
         c = comb.elastica_comb(Circle(), 12, scale=40.0)
         np.testing.assert_allclose(np.hypot(*c.tips.T), 22.0, atol=1e-12)
+
+
+class TestFitComb(DocTestCase):
+    def test_comb_of_a_fitted_wire(self):
+        import freecad_elastica
+        from .support import bezier_bspline
+        line = Part.LineSegment(V(-30, 0, 0), V(0, 0, 0)).toShape()
+        wire = Part.Wire([line, bezier_bspline([(0, 0), (30, 0), (70, 40), (100, 40)]).toShape()])
+        fit = freecad_elastica.fit_edge(wire, samples=60)
+        el = fit.result.elastica
+        c = comb.fit_comb(fit, teeth=25, scale=50.0)
+        t = np.linspace(0.0, 1.0, 25)
+        np.testing.assert_allclose(c.bases, el.points(t), atol=1e-12)
+        np.testing.assert_allclose(np.hypot(*(c.tips - c.bases).T), 50.0 * np.abs(el.curvature(t)),
+                                   rtol=1e-9, atol=1e-12)
+        # the teeth are normal to the curve: compare with the chord direction nearby
+        d = el.points(t + 1e-6) - el.points(t)
+        cosines = ((c.tips - c.bases) * d).sum(axis=1)
+        self.assertLess(np.abs(cosines).max(), 1e-6)
