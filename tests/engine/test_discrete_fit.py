@@ -36,6 +36,7 @@ def test_exact_recovery(name, n):
     assert np.max(np.hypot(*(r.elastica.points(n) - pts).T)) < 1e-8 * L
     assert r.elastica.h == pytest.approx(e.h, rel=1e-8)
     assert r.R4 < 1e-9
+    assert r.gradient_norm < 1e-9  # ‖∇F‖ over the seven parameters at an exact fit
 
 
 def test_exact_recovery_with_fixed_endpoints():
@@ -62,6 +63,17 @@ def test_result_is_the_shared_fit_result():
     assert F < 1e-20  # .points is the fitted polyline itself
     assert r.R4 == pytest.approx(math.sqrt(2 * r.objective / L ** 3), rel=1e-12)
     assert r.max_distance >= r.rms_distance > 0
+    # distances: each input sample to its foot point on the fitted polyline (brute force)
+    seg_a, seg_b = r.points[:-1], r.points[1:]
+    foot = []
+    for p in src:
+        best = math.inf
+        for a, b in zip(seg_a, seg_b):
+            t = min(max(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0.0), 1.0)
+            best = min(best, math.hypot(*(a + t * (b - a) - p)))
+        foot.append(best)
+    assert r.max_distance == pytest.approx(max(foot), rel=1e-9, abs=1e-12)
+    assert r.rms_distance == pytest.approx(math.sqrt(np.mean(np.square(foot))), rel=1e-9)
     json.dumps(r.to_dict())  # serializable
     assert r.constraint_violation == 0.0 and r.constraint_residuals == {}
 

@@ -16,8 +16,11 @@ Pipeline:
 
 Everything runs in a frame centred on the resampled polyline and scaled to unit length.
 Reported numbers (decisions): ``objective`` F = h·ℒ (ℒ of (4.1)), so that
-``R4`` = √(2F/L³) is comparable with Brander's R4 of the continuous fit; distances are
-vertex to vertex, ‖ζₙ − γₙ‖, against the resampled input; ``gradient_norm`` is ‖∇F‖ (h held) over
+``R4`` = √(2F/L³) is comparable with Brander's R4 (it pairs vertex n with the n-th
+resampled point, as Brander's F pairs by arc length, where the continuous fit's R4 uses
+foot points and so comes out a little lower); ``max_distance`` and ``rms_distance`` are
+those of the input samples to their foot points on the fitted polyline, as the continuous
+fit measures them; ``gradient_norm`` is ‖∇F‖ (h held) over
 the seven parameters (free fit) or the reduced gradient projected on the tangent space of
 the active constraints (constrained fits); tangents are compared with the input's end
 tangents estimated by :func:`..sampled_geometry.estimate_geometry`; ``iterations`` is the
@@ -105,8 +108,12 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False, tan
         alike = [r for r in runs if r.converged and _rank(r)[0] == _rank(best)[0]
                  and r.f <= best.f * (1.0 + 1e-3) + 1e-300]
         best = min(alike, key=_rank) if alike else best
-    return _result(best, red, G, centre, L, init, evaluations, fix_endpoints, fix_tangents,
-                   tau0, dtau)
+    result = _result(best, red, G, centre, L, init, evaluations, fix_endpoints, fix_tangents,
+                     tau0, dtau)
+    foot = polyline_distances(pts, result.points)
+    result.max_distance = float(foot.max())
+    result.rms_distance = float(math.sqrt(np.mean(foot ** 2)))
+    return result
 
 
 def _search(problems, starts):
@@ -209,6 +216,19 @@ def _result(best, red, G, centre, L, init, evaluations, fix_endpoints, fix_tange
         constraint_residuals=cres, residuals=dict(init.residuals), start=init.elastica,
         model="discrete", length=length, fix_endpoints=bool(fix_endpoints),
         fix_tangents=bool(fix_tangents))
+
+
+def polyline_distances(points, poly, chunk=256):
+    """Distance of each of ``points`` to its foot point on the polyline ``poly``."""
+    a, d = poly[:-1], np.diff(poly, axis=0)
+    dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
+    out = np.empty(len(points))
+    for i in range(0, len(points), chunk):
+        p = points[i:i + chunk, None, :]
+        t = np.clip(np.einsum("pij,ij->pi", p - a, d) / dd, 0.0, 1.0)
+        gap = a + t[:, :, None] * d - p
+        out[i:i + chunk] = np.sqrt(np.min(np.einsum("pij,pij->pi", gap, gap), axis=1))
+    return out
 
 
 def _wrap(x):
