@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from freecad_elastica.engine import DiscreteElastica, fit_discrete
+from freecad_elastica.engine.discrete import resample_equal_chords
 from freecad_elastica.engine.errors import ElasticaError
 from freecad_elastica.engine.examples import bezier_points, example_names
 from freecad_elastica.engine.results import FitResult
@@ -56,12 +57,14 @@ def test_result_is_the_shared_fit_result():
     links = np.hypot(*np.diff(r.points, axis=0).T)
     assert np.ptp(links) < 1e-12 * links.mean()  # a polyline of equal links
     assert set(r.residuals) == {"R1", "R2", "R3", "R4"}
-    L = 40 * r.elastica.h
-    assert r.length == pytest.approx(L)
-    # R4 = √(2F/L³) with F = h·Σ½|ζₙ − γₙ|², recomputed from the reported numbers
-    F = r.elastica.h * 0.5 * np.sum(np.hypot(*(r.points - r.elastica.points(41)).T) ** 2)
-    assert F < 1e-20  # .points is the fitted polyline itself
-    assert r.R4 == pytest.approx(math.sqrt(2 * r.objective / L ** 3), rel=1e-12)
+    target, h_in = resample_equal_chords(src, 41)
+    L = 40 * h_in  # Brander's L: the (resampled) input's length
+    assert r.length == pytest.approx(L, rel=1e-12)
+    assert np.max(np.abs(r.points - r.elastica.points(41))) < 1e-12  # the fitted polyline
+    # F = h·Σ½|ζₙ − γₙ|² (4.1) and R4 = √(2F/L³), recomputed from the polylines
+    F = h_in * 0.5 * np.sum(np.hypot(*(r.points - target).T) ** 2)
+    assert r.objective == pytest.approx(F, rel=1e-12)
+    assert r.R4 == pytest.approx(math.sqrt(2 * F / L ** 3), rel=1e-12)
     assert r.max_distance >= r.rms_distance > 0
     # distances: each input sample to its foot point on the fitted polyline (brute force)
     seg_a, seg_b = r.points[:-1], r.points[1:]

@@ -15,8 +15,8 @@ Pipeline:
    convergence and the best feasible end point wins.
 
 Everything runs in a frame centred on the resampled polyline and scaled to unit length.
-Reported numbers (decisions): ``objective`` F = h·ℒ (ℒ of (4.1)), so that
-``R4`` = √(2F/L³) is comparable with Brander's R4 (it pairs vertex n with the n-th
+Reported numbers (decisions): ``objective`` F = h·ℒ (ℒ of (4.1), h and L = (N−1)·h those
+of the resampled input, reported as ``length``), so that ``R4`` = √(2F/L³) is comparable with Brander's R4 (it pairs vertex n with the n-th
 resampled point, as Brander's F pairs by arc length, where the continuous fit's R4 uses
 foot points and so comes out a little lower); ``max_distance`` and ``rms_distance`` are
 those of the input samples to their foot points on the fitted polyline, as the continuous
@@ -195,8 +195,10 @@ def _result(best, red, G, centre, L, init, evaluations, fix_endpoints, fix_tange
     N = len(G)
     pts = el.points(N)
     d = np.hypot(*(pts - G).T)
-    F = discrete_objective(pts, G, el.h)
-    length = (N - 1) * el.h
+    # F and R4 are normalized by the *input's* link length and length (Brander's L), so they
+    # are functions of the target polyline and ℒ alone
+    length = L
+    F = discrete_objective(pts, G, L / (N - 1))
     cres = {}
     theta = el.theta(N)
     if fix_endpoints:
