@@ -39,7 +39,8 @@ import numpy as np
 from ..errors import ElasticaError
 from .frames import PaperFrame, polyline
 from .result import DesignResult
-from .solve import solve
+from .solve import solve, target_system
+from .units import restore, unit_problem
 
 KINDS = ("classical", "similarity", "turn_limited", "similarity_turn_limited",
          "min_variation", "similarity_min_variation")
@@ -160,11 +161,12 @@ def design(start, start_angle, end, end_angle, N, *, kind="classical", alpha=1.0
     frame, L = PaperFrame.between(start, end)
     psi0, psiN = float(frame.angle_to_paper(a0)), float(frame.angle_to_paper(a1))
     p = _parameters(kind, N, alpha, beta, K, m, end_turns, L, psi0, psiN)
-    attempt, message = solve(kind, p)
+    q, span = unit_problem(kind, p)
+    attempt, message = solve(kind, q)
     if attempt is None:
         raise ElasticaError("design failed for kind %r: every start gave non-finite "
                             "numbers (%s)" % (kind, message))
-    system, x = attempt.system, attempt.x
+    system, x = target_system(kind, p), restore(kind, attempt.x, span)
     psi, multipliers, l = system.unpack(x)
     residual_norm = float(np.max(np.abs(system.residual(x))))
     paper_pts = polyline(psi, l)

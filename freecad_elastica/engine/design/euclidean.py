@@ -28,6 +28,7 @@ class EuclideanSystem:
         self.N, self.psi0, self.psiN = int(N), float(psi0), float(psiN)
         self.L, self.alpha, self.beta = float(L), float(alpha), float(beta)
         self.K, self.m = float(K), int(m)
+        self.rel_accept = 1e-12 if self.m == 1 else 0.0
 
     # packing ---------------------------------------------------------
     def angles(self, x):

@@ -41,6 +41,7 @@ class MinVariationSystem:
 
     n_multipliers = 2
     free_length = True
+    rel_accept = 1e-12          # see newton.py: the 1/l⁴ floor
 
     def __init__(self, N, psi0, psiN, L, alpha, beta, turns=(0.0, 0.0)):
         self.N, self.psi0, self.psiN = int(N), float(psi0), float(psiN)
@@ -129,6 +130,7 @@ class SimilarityMinVariationSystem:
 
     n_multipliers = 1
     free_length = False
+    rel_accept = 1e-12
 
     def __init__(self, N, psi0, psiN, alpha, beta, turns=(0.0, 0.0)):
         self.N, self.psi0, self.psiN = int(N), float(psi0), float(psiN)

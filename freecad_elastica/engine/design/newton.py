@@ -33,20 +33,41 @@ def _eval(system, x):
     return r if _finite(r) else None
 
 
-def newton(system, x0, tol=1e-11, max_iter=80, n_angles=None, accept=1e-9):
+def relative_residual(J, x, r):
+    """max_i |r_i| / Σ_j |J_ij x_j|: the residual against the size of the terms it balances.
+
+    For the linear parts of the systems (the second and fourth differences of
+    (2) and (10), the closing sums) Σ_j |J_ij x_j| is the sum of the terms'
+    magnitudes, so round-off alone leaves a relative residual of ~1e-15.
+    """
+    scale = np.abs(J) @ np.abs(x)
+    return float(np.max(np.abs(r) / np.maximum(scale, 1e-300)))
+
+
+def newton(system, x0, tol=1e-11, max_iter=80, n_angles=None, accept=1e-9, rel_accept=None):
     """Solve system.residual(x) = 0 from x0; convergence when max |residual| <= tol.
 
-    When no step can decrease the residual any more (round-off floor: the
-    (lK)^{-1} factors of (6) are large for big N), the point counts as
-    converged if max |residual| <= ``accept``.
+    When no step can decrease the residual any more, the point counts as
+    converged if max |residual| <= ``accept``, or if the residual is at the
+    round-off floor, :func:`relative_residual` <= ``rel_accept``.  The floor
+    can lie above 1e-9: the Ψ-equations of (10) divide a fourth difference by
+    l⁴, so with N = 100 links over a unit span round-off alone is ~1e-7.
+
+    ``rel_accept`` defaults to the system's ``rel_accept``: 1e-12 where the
+    floor is structural (the 1/l² and 1/l⁴ of (2), (4), (10), (12)), 0 for the
+    turn-limited systems with m > 1, whose terms only grow huge when turns
+    pass the limit — there a stall means the limit cannot be kept.
 
     ``n_angles`` is how many leading entries of x are angles (capped steps).
     """
+    if rel_accept is None:
+        rel_accept = getattr(system, "rel_accept", 0.0)
     x = np.array(x0, dtype=float)
     n_angles = len(x) if n_angles is None else n_angles
     r = _eval(system, x)
     if r is None:
         return NewtonOutcome(x, np.inf, 0, False, "the initial guess gives a non-finite residual")
+    J = None
     for it in range(1, max_iter + 1):
         with np.errstate(all="ignore"):
             J = system.jacobian(x)
@@ -70,13 +91,26 @@ def newton(system, x0, tol=1e-11, max_iter=80, n_angles=None, accept=1e-9):
                 break
             t *= 0.5
         if not accepted:
-            # at round-off level no step can decrease the norm: accept the state as is
-            return NewtonOutcome(x, float(np.max(np.abs(r))), it,
-                                 float(np.max(np.abs(r))) <= max(tol, accept),
-                                 "Newton stalled (no step decreases the residual)")
+            return _at_floor(x, r, J, it, tol, accept, rel_accept,
+                             "Newton stalled (no step decreases the residual)")
         x, r = xt, rt
         if float(np.max(np.abs(r))) <= tol:
             return NewtonOutcome(x, float(np.max(np.abs(r))), it, True,
                                  "converged in %d Newton steps" % it)
-    return NewtonOutcome(x, float(np.max(np.abs(r))), max_iter, False,
-                         "no convergence in %d Newton steps" % max_iter)
+    return _at_floor(x, r, J, max_iter, tol, accept, rel_accept,
+                     "no convergence in %d Newton steps" % max_iter)
+
+
+def _at_floor(x, r, J, it, tol, accept, rel_accept, why):
+    """Outcome when Newton can go no further: converged if at the accepted level or round-off."""
+    res = float(np.max(np.abs(r)))
+    if res <= max(tol, accept):
+        return NewtonOutcome(x, res, it, True, "converged in %d Newton steps (%s at %.1e)"
+                             % (it, why.split(" (")[0].lower(), res))
+    rel = relative_residual(J, x, r) if J is not None else np.inf
+    if rel <= rel_accept:
+        return NewtonOutcome(x, res, it, True,
+                             "converged to round-off in %d Newton steps (relative residual "
+                             "%.1e; the terms are too large for an absolute %.0e)"
+                             % (it, rel, accept))
+    return NewtonOutcome(x, res, it, False, why)

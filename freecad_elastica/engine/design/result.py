@@ -20,7 +20,8 @@ class DesignResult:
         similarity kinds, whose paper frame has l = 1).
     paper_angles : Ψ₀ … Ψ_N in the paper's frame (end point on the x-axis).
     paper_link_length : l in the paper's frame (1 for the similarity kinds).
-    residual_norm : max |residual| of the kind's optimality system at the answer.
+    residual_norm : max |residual| of the kind's optimality system at the answer,
+        at the caller's scale (convergence is judged at unit span, see :mod:`.units`).
     frame : the :class:`PaperFrame` (world = origin + scale·R(rotation)·paper).
     local_minimum : True when the Lagrangian's Hessian is positive definite on
         the constraints' tangent space (a strict local minimum, not a saddle;

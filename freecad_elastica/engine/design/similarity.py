@@ -29,6 +29,7 @@ class SimilaritySystem:
         self.N, self.psi0, self.psiN = int(N), float(psi0), float(psiN)
         self.alpha, self.beta = float(alpha), float(beta)
         self.K, self.m = float(K), int(m)
+        self.rel_accept = 1e-12 if self.m == 1 else 0.0
 
     def angles(self, x):
         return np.concatenate(([self.psi0], x[:self.N - 1], [self.psiN]))

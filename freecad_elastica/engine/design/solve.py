@@ -73,8 +73,7 @@ class Attempt:
     @property
     def ok(self):
         o = self.outcome
-        return (o.converged and o.residual_norm <= ACCEPT_TOL
-                and self.system.admissible(self.x) is None)
+        return o.converged and self.system.admissible(self.x) is None
 
     def describe(self):
         o = self.outcome
@@ -254,6 +253,22 @@ def _similarity_min_variation_attempts(p):
         yield _run(system, psi, 1.0, "similarity design as start")
 
 
+def target_system(kind, p):
+    """The system the kind poses for parameters p (what :func:`solve` answers)."""
+    N, a0, a1, al, be = p["N"], p["psi0"], p["psiN"], p["alpha"], p["beta"]
+    if kind == "classical":
+        return EuclideanSystem(N, a0, a1, p["L"], al, be)
+    if kind == "turn_limited":
+        return EuclideanSystem(N, a0, a1, p["L"], al, be, p["K"], p["m"])
+    if kind == "min_variation":
+        return MinVariationSystem(N, a0, a1, p["L"], al, be, p["turns"])
+    if kind == "similarity":
+        return SimilaritySystem(N, a0, a1, al, be)
+    if kind == "similarity_turn_limited":
+        return SimilaritySystem(N, a0, a1, al, be, p["K"], p["m"])
+    return SimilarityMinVariationSystem(N, a0, a1, al, be, p["turns"])
+
+
 STRATEGIES = {
     "classical": _classical_attempts,
     "similarity": _similarity_attempts,
@@ -288,7 +303,7 @@ def _hints(kind, p, attempt):
     psi, _, l = attempt.system.unpack(attempt.x)
     if p["beta"] == 0.0 and kind in ("classical", "turn_limited", "min_variation"):
         return ["β = 0 leaves the length free of cost, and the energy can fall for ever as the "
-                "curve grows (l reached %.3g); give β > 0" % l]
+                "curve grows (l reached %.3g, in units of the span L when L > 0); give β > 0" % l]
     if kind not in ("turn_limited", "similarity_turn_limited"):
         return []
     ratio = float(np.max(np.abs(np.diff(psi)))) / (l * p["K"])
