@@ -87,9 +87,10 @@ def test_coincident_ends_for_euclidean_kind():
 def test_default_parameters_scale_with_the_span(kind):
     """The documented defaults (β = 100α/L², K = 6/L, β = 10⁴α/L⁴) give the same shape at any L."""
     a = design((0, 0), D(45), (10, 0), D(-135), 24, kind=kind)
-    b = design((0, 0), D(45), (250, 0), D(-135), 24, kind=kind)
-    assert a.converged and b.converged
-    assert np.allclose(b.points, 25 * a.points, atol=1e-7 * 250)
+    for span in (0.02, 250.0, 1e5):            # solved at unit span, see units.py
+        b = design((0, 0), D(45), (span, 0), D(-135), 24, kind=kind)
+        assert b.converged, (span, b.message)
+        assert np.allclose(b.points, span / 10 * a.points, atol=1e-8 * span)
     # and at L = 10 they are the paper's α = β = 1 (K = 0.6)
     ref = design((0, 0), D(45), (10, 0), D(-135), 24, kind=kind, beta=1.0,
                  **({"K": 0.6} if kind == "turn_limited" else {}))

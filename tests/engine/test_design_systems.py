@@ -209,3 +209,20 @@ def test_random_end_conditions_every_converged_answer_satisfies_its_system():
     # the Euclidean kinds always find their answer here
     assert converged["classical"] == converged["turn_limited"] == 8
     assert converged["min_variation"] == 8
+
+
+def test_many_links_min_variation_meets_10_to_round_off():
+    """N = 100: the Ψ-equations of (10) divide a fourth difference by l⁴ ≈ 1e-4, so an
+    absolute 1e-9 is below round-off; each equation then holds to 1e-12 of its terms."""
+    r = design((0, 0), D(135), (10, 0), D(-45), 100, kind="min_variation", beta=1.0)
+    assert r.converged, r.message
+    psi, mu, l = list(r.paper_angles), r.multipliers, r.paper_link_length
+    res = sys10(psi, mu["lambda1"], mu["lambda2"], l, 10.0, 1.0, 1.0)
+    e = _ext(psi, (0.0, 0.0))
+    worst = 0.0
+    for j in range(1, r.N):                  # size of the terms balanced in equation j
+        terms = 2 * sum(abs(w * e[j + k]) for k, w in ((2, 1), (1, -4), (0, 6), (-1, -4), (-2, 1)))
+        size = terms / l ** 4 + abs(mu["lambda1"]) + abs(mu["lambda2"])
+        worst = max(worst, abs(res[j - 1]) / size)
+    assert worst < 1e-12
+    assert np.max(np.abs(res[r.N - 1:])) < 1e-9            # closing and l-equations: absolute
