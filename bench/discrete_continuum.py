@@ -19,12 +19,15 @@ angle ψₙ = (θₙ + θₙ₊₁)/2 misses the chord's by O(h²).
 
 import argparse
 import math
+import os
 import sys
 import time
 
 import numpy as np
 
-from freecad_elastica.engine import DiscreteElastica, Elastica, fit_discrete
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+
+from freecad_elastica.engine import DiscreteElastica, Elastica, fit_discrete  # noqa: E402
 
 #: the exact curve: an inflectional elastica with a loop-free S, length about 100
 CURVE = dict(k=0.8, s0=-0.6, ell=2.8, S=30.0, phi=0.3, x0=5.0, y0=-2.0)

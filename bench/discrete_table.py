@@ -9,10 +9,14 @@ the converged flag; the wall time of the three fits last.
 
     /usr/bin/python3 bench/discrete_table.py [--samples 200] [--links N]
     /usr/bin/python3 bench/discrete_table.py --recovery
+    /usr/bin/python3 bench/discrete_table.py --multistart 100 [--samples 100]
 
 ``--recovery`` prints instead the exact-recovery table: discrete elastica generated from
 known parameters (the three regimes of Graiff Zurita & Kajiwara's Fig. 1, N ∈ {20, 50, 200},
 length 5), the largest vertex distance / L of the initializer's start and of the fit.
+``--multistart M`` checks that the free fit lands on the best discrete elastica: R4 of
+``fit_discrete`` against the best of M SLSQP runs (same reduced problem) from random shapes
+(k log-uniform in [0.1, 6], q uniform in [−6, 6], ℓ = (N−1)·ω uniform in [−8, 8]).
 """
 
 import argparse
@@ -22,10 +26,16 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
+import math  # noqa: E402
+
 import numpy as np  # noqa: E402
 
 from freecad_elastica.engine import DiscreteElastica, fit_discrete  # noqa: E402
 from freecad_elastica.engine.discrete import discrete_initial_guess  # noqa: E402
+from freecad_elastica.engine.discrete import fit as fit_module  # noqa: E402
+from freecad_elastica.engine.discrete.chart import Chart  # noqa: E402
+from freecad_elastica.engine.discrete.resample import resample_equal_chords  # noqa: E402
+from freecad_elastica.engine.discrete.varpro import Reduced  # noqa: E402
 from freecad_elastica.engine.examples import BEZIERS, bezier_points  # noqa: E402
 
 MODES = (("free", dict()), ("fixed ends", dict(fix_endpoints=True)),
@@ -57,14 +67,41 @@ def recovery():
     return 0
 
 
+def multistart(samples, count, seed=1):
+    rng = np.random.default_rng(seed)
+    print("| # | Bézier | R4 fit_discrete | R4 best of %d random starts | relative gap |" % count)
+    print("|---|---|---|---|---|")
+    for i, name in enumerate(BEZIERS, start=1):
+        pts = bezier_points(name, samples)
+        r = fit_discrete(pts)
+        G, h = resample_equal_chords(pts)
+        L = (len(G) - 1) * h
+        chart = Chart(Reduced(((G - G.mean(axis=0)) / L) @ np.array([1.0, 1j]), "free"))
+        best = math.inf
+        for _ in range(count):
+            k = float(np.exp(rng.uniform(math.log(0.1), math.log(6.0))))
+            shape = np.array([rng.uniform(-8, 8) / (len(G) - 1), rng.uniform(-6, 6), k])
+            out = fit_module._run(chart, chart.x_of(shape), 400)
+            if out is not None and out.f < best:
+                best = out.f
+        r4 = math.sqrt(2.0 * best / (len(G) - 1))  # unit frame: F = ℒ/(N−1), L = 1
+        print("| %d | %s | %.6g | %.6g | %+.1e |" % (i, name, r.R4, r4, (r4 - r.R4) / r.R4),
+              flush=True)
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=200)
     ap.add_argument("--links", type=int, default=None, help="N (default: --samples)")
     ap.add_argument("--recovery", action="store_true", help="the exact-recovery table")
+    ap.add_argument("--multistart", type=int, default=0, metavar="M",
+                    help="compare the free fit with the best of M random starts")
     args = ap.parse_args(argv)
     if args.recovery:
         return recovery()
+    if args.multistart:
+        return multistart(args.samples, args.multistart)
     head = ["#", "Bézier", "R1", "R2", "R3", "R4(p0)"]
     for label, _ in MODES:
         head += ["R4 %s" % label, "iter", "evals", "conv"]
