@@ -4,8 +4,9 @@ Every kind is solved by damped Newton (:mod:`.newton`) on the paper's
 optimality system, from the paper's initial guesses first (§4.1, §5.1,
 §6.1.1) and then from others, each one a start for the same system:
 
-* classical and similarity kinds: CLC starts of a few radii (the paper
-  solves (2) and (4) "using the technique" of the limited kinds, §2.1, §3.1);
+* classical and similarity kinds: a CLC start of radius L/6 (the paper
+  solves (2) and (4) "using the technique" of the limited kinds, §2.1, §3.1),
+  other radii only if it fails;
 * minimum-variation kinds (§6): also a CLC start and the classical (or
   similarity) design with the same ends — the paper had to tailor starts by
   hand here (§6.1.1);
@@ -17,7 +18,7 @@ wins, strict local minima (:mod:`.second_order`) before saddles: Newton
 finds stationary points, and from a poor start (the §6.1.1 start for
 Ψ_N = −135° in Fig. 23, say) it converges to a wiggly saddle of twice the
 energy.  The fall-backs (after ``FALLBACK`` in a strategy) run only when no
-primary start succeeded: continuation in m for the turn-limited kinds (the
+primary start gave a local minimum: continuation in m for the turn-limited kinds (the
 paper: a good start "was especially critical" near a barrier, §7), then
 continuation in K, and last SLSQP on the constrained problem
 (:mod:`.constrained`).
@@ -93,8 +94,8 @@ def _best(attempts_iter):
     tried = []
     for att in attempts_iter:
         if att is FALLBACK:
-            if any(a.ok for a in tried):
-                break
+            if any(a.ok and a.local_minimum for a in tried):
+                break                  # a saddle alone does not stop the search
             continue
         tried.append(att)
     good = [a for a in tried if a.ok and vars(a.system) == vars(tried[0].system)]
@@ -131,9 +132,10 @@ def _classical_attempts(p):
     N, L = p["N"], p["L"]
     system = _euclidean_system(p, 1.0, 1)
     base = _guess_radius(L, p)
-    for f in (1.0, 0.5, 2.0, 0.25):
+    for f in (1.0, 0.5, 2.0, 0.25):          # other radii only if the first fails
         psi, l0, what = _clc_start(p["psi0"], p["psiN"], L, N, base * f)
         yield _run(system, psi, l0, "classical, %s start R = %.3g" % (what, base * f))
+        yield FALLBACK
 
 
 def _turn_limited_attempts(p):
@@ -228,6 +230,7 @@ def _similarity_attempts(p):
         # §5.1: the reach is unknown; guess L ≈ N
         psi, _, what = _clc_start(p["psi0"], p["psiN"], float(N), N, f * N / 6.0)
         yield _run(system, psi, 1.0, "%s start with L = N, R = %.3g" % (what, f * N / 6.0))
+        yield FALLBACK
 
 
 def _similarity_turn_limited_attempts(p):
