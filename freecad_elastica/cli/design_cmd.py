@@ -31,14 +31,17 @@ def add_parser(subparsers):
     p.add_argument("--end", nargs=2, type=float, required=True, metavar=("X", "Y"),
                    help="end point P_{N+1}")
     p.add_argument("--start-angle", type=float, required=True,
-                   help="direction of the first link, Psi_0")
+                   help="direction of the first link, Psi_0 (degrees unless --radians)")
     p.add_argument("--end-angle", type=float, required=True,
                    help="direction of the last link, Psi_N (not reduced mod 360: "
                         "end - start angle is the total turn)")
     p.add_argument("--radians", action="store_true", help="angles are in radians, not degrees")
     p.add_argument("-N", type=int, default=32, help="interior joints; N + 1 links (default 32)")
-    p.add_argument("--kind", choices=KINDS, default="classical")
-    p.add_argument("--alpha", type=float, default=1.0)
+    p.add_argument("--kind", choices=KINDS, default="classical",
+                   help="the paper's problem: classical (sec. 2), similarity (3), turn_limited "
+                        "(4), similarity_turn_limited (5), min_variation (6.1), "
+                        "similarity_min_variation (6.2)")
+    p.add_argument("--alpha", type=float, default=1.0, help="bending weight (default 1)")
     p.add_argument("--beta", type=float, default=None, help="default depends on the kind")
     p.add_argument("--K", type=float, default=None,
                    help="curvature limit (turn_limited) or turn limit per joint "
