@@ -2,8 +2,9 @@
 
     /usr/bin/python3 docs/make_design_figures.py [outdir]
 
-writes docs/design/fig03.png … fig25.png (Figs. 3, 4, 5, 13–16, 23–25), each
-with the paper's parameters, for the README.  A curve whose design did not
+writes docs/design/fig03.png … fig27.png (Figs. 3, 4, 5, 13–16, 23–25, and
+the normalized similarity-invariant families of Figs. 8, 18, 27), each with
+the paper's parameters, for the README.  A curve whose design did not
 converge is drawn dashed and named in the legend.
 """
 
@@ -54,6 +55,12 @@ FIGURES = {
     "fig16": ("Fig. 16  turn-limited, Ψ₀=45°, Ψ_N=−90°, K=0.4, L=15, N=32", "turn_limited",
               dict(psi0=45, psiN=-90, L=15, N=32, K=0.4, alpha=1, beta=1),
               [("m=%d" % m, dict(m=m)) for m in (1, 3, 10, 30, 100)]),
+    "fig08": ("Fig. 8  similarity (3), N=32, Ψ₀=135°, normalized x_{N+1}=1", "similarity",
+              dict(psi0=135, L=1, N=32),
+              [("Ψ_N=%d°" % t, dict(psiN=t)) for t in SWEEP]),
+    "fig18": ("Fig. 18  similarity turn-limited, Ψ₀=135°, K=0.4, m=100, N=32, x_{N+1}=1",
+              "similarity_turn_limited", dict(psi0=135, L=1, N=32, K=0.4, m=100, alpha=1, beta=1),
+              [("Ψ_N=%d°" % t, dict(psiN=t)) for t in SWEEP]),
     "fig23": ("Fig. 23  minimum variation, Ψ₀=135°, L=10, N=32, α=β=1", "min_variation",
               dict(psi0=135, L=10, N=32, alpha=1, beta=1),
               [("Ψ_N=%d°" % t, dict(psiN=t)) for t in SWEEP]),
@@ -63,6 +70,9 @@ FIGURES = {
     "fig25": ("Fig. 25  minimum variation, Ψ₀=45°, Ψ_N=−135°, L=6, α=β=1", "min_variation",
               dict(psi0=45, psiN=-135, L=6, alpha=1, beta=1),
               [("N=%d" % n, dict(N=n)) for n in (8, 16, 32, 64)]),
+    "fig27": ("Fig. 27  similarity min. variation, Ψ₀=135°, N=32, α=β=1, x_{N+1}=1",
+              "similarity_min_variation", dict(psi0=135, L=1, N=32, alpha=1, beta=1),
+              [("Ψ_N=%d°" % t, dict(psiN=t)) for t in SWEEP])
 }
 
 
