@@ -51,6 +51,10 @@ def test_rigid_motion_moves_the_design(kind, kw):
     assert np.allclose(b.points, t + a.points @ R.T, atol=1e-8)
     assert np.allclose(b.angles, a.angles + phi, atol=1e-10)
     assert b.energy == pytest.approx(a.energy, rel=1e-9)
+    # multipliers live in the paper's frame, so a rigid motion leaves them alone
+    for k in a.multipliers:
+        assert b.multipliers[k] == pytest.approx(a.multipliers[k], rel=1e-7, abs=1e-9)
+    assert np.allclose(b.frame.to_paper(b.points), a.frame.to_paper(a.points), atol=1e-8)
 
 
 @pytest.mark.parametrize("kind", ["similarity", "similarity_turn_limited",
