@@ -171,7 +171,9 @@ def design(start, start_angle, end, end_angle, N, *, kind="classical", alpha=1.0
     residual_norm = float(np.max(np.abs(system.residual(x))))
     paper_pts = polyline(psi, l)
     if kind in SIMILARITY_KINDS:
-        frame = frame.scaled(L / paper_pts[-1, 0])
+        reach = paper_pts[-1, 0]
+        # a failed attempt may reach backwards; keep the scale positive for drawing it
+        frame = frame.scaled(L / reach if reach > 0 else L / (N + 1))
     world = frame.to_world(paper_pts)
     converged = attempt.ok
     if converged:
