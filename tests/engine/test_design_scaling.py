@@ -1,8 +1,8 @@
 """The scaling law of §4 and the invariances the frames promise.
 
 §4: if (Ψ*, λ₁*, λ₂*, l*) solves (6) for (K, L), then (Ψ*, λ₁*, λ₂*, c·l*)
-solves it for (K/c, c·L): the curve is scaled by c.  The two designs are
-solved separately here and compared.
+solves it for (K/c, c·L): the curve is scaled by c.  Checked on the paper's
+system retyped in the tests, and on two designs solved separately.
 """
 
 import math
@@ -12,6 +12,8 @@ import pytest
 
 from freecad_elastica.engine.design import design
 
+from .test_design_systems import sys2_6
+
 D = math.radians
 
 
@@ -20,9 +22,17 @@ D = math.radians
 def test_section4_scaling_law(c, m):
     K, L = 0.4, 21.0
     a = design((0, 0), D(135), (L, 0), D(-45), 32, kind="turn_limited", K=K, m=m, beta=1.0)
+    assert a.converged
+    # the law on the paper's system itself (retyped in test_design_systems): the scaled
+    # solution solves (6) for (K/c, cL).  The engine uses the law (units.py), so this
+    # independent evaluation is the check that the law is right.
+    psi, mu = list(a.paper_angles), a.multipliers
+    res = sys2_6(psi, mu["lambda1"], mu["lambda2"], c * a.link_length, c * L, 1.0, 1.0,
+                 K / c, m)
+    assert np.max(np.abs(res)) <= 1e-9 * max(1.0, c)
     b = design((0, 0), D(135), (c * L, 0), D(-45), 32, kind="turn_limited", K=K / c, m=m,
                beta=1.0)
-    assert a.converged and b.converged
+    assert b.converged
     assert np.allclose(b.paper_angles, a.paper_angles, atol=1e-8)
     assert b.link_length == pytest.approx(c * a.link_length, rel=1e-9)
     assert np.allclose(b.points, c * a.points, atol=1e-8 * c * L)
@@ -30,6 +40,15 @@ def test_section4_scaling_law(c, m):
         assert b.multipliers[k] == pytest.approx(a.multipliers[k], rel=1e-7, abs=1e-9)
     # energy (5) is Σ[α C + β]·l, so it scales with l
     assert b.energy == pytest.approx(c * a.energy, rel=1e-9)
+
+
+def test_scaling_law_fails_for_a_wrong_scaling():
+    """The check above can fail: scaling K by c instead of 1/c breaks (6)."""
+    a = design((0, 0), D(135), (21, 0), D(-45), 32, kind="turn_limited", K=0.4, m=10, beta=1.0)
+    psi, mu = list(a.paper_angles), a.multipliers
+    res = sys2_6(psi, mu["lambda1"], mu["lambda2"], 2 * a.link_length, 42.0, 1.0, 1.0,
+                 0.4 * 2, 10)
+    assert np.max(np.abs(res)) > 1e-3
 
 
 @pytest.mark.parametrize("kind,kw", [
