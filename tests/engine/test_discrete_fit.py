@@ -141,8 +141,9 @@ def test_fixed_tangents_alone():
 def test_bad_input_raises():
     with pytest.raises(ElasticaError):
         fit_discrete([[0, 0], [1, 1], [2, 2]])
-    with pytest.raises(ElasticaError, match="N"):
-        fit_discrete(bezier_points("C-deep", 30), N=2)
+    for bad in (2, 3, 10.0, True):
+        with pytest.raises(ElasticaError, match="N"):
+            fit_discrete(bezier_points("C-deep", 30), N=bad)
     with pytest.raises(ElasticaError, match="closed"):
         a = np.linspace(0, 2 * math.pi, 50)
         fit_discrete(np.column_stack([np.cos(a), np.sin(a)]))

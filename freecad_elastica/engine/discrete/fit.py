@@ -34,7 +34,7 @@ import math
 import numpy as np
 
 from ..errors import ElasticaError
-from ..inputs import clean_points
+from ..inputs import MIN_POINTS, clean_points
 from ..results import FitResult
 from ..sampled_geometry import estimate_geometry
 from .chart import Chart, TurningEliminated, run
@@ -75,6 +75,10 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False, tan
     the curve length, tangent angle errors in radians.
     """
     pts = clean_points(points)
+    if N is not None and (isinstance(N, bool) or not isinstance(N, (int, np.integer))
+                          or N < MIN_POINTS):
+        raise ElasticaError("the number of vertices N must be an integer >= %d, got %r"
+                            % (MIN_POINTS, N))
     G, _ = resample_equal_chords(pts, N)
     N = len(G)
     centre = G.mean(axis=0)
