@@ -28,7 +28,6 @@ class EuclideanSystem:
         self.N, self.psi0, self.psiN = int(N), float(psi0), float(psiN)
         self.L, self.alpha, self.beta = float(L), float(alpha), float(beta)
         self.K, self.m = float(K), int(m)
-        self.rel_accept = 1e-12 if self.m == 1 else 0.0
 
     # packing ---------------------------------------------------------
     def angles(self, x):
@@ -44,6 +43,11 @@ class EuclideanSystem:
 
     def link_length(self, x):
         return x[-1]
+
+    def floor_trusted(self, x):
+        """Round-off, not an exceeded limit, explains a stall (see newton.py)."""
+        u = np.abs(np.diff(self.angles(x))) / (x[-1] * self.K)
+        return self.m == 1 or float(np.max(u)) <= 1.02
 
     # the problem -------------------------------------------------------
     def energy(self, x):

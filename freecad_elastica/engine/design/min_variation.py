@@ -41,7 +41,6 @@ class MinVariationSystem:
 
     n_multipliers = 2
     free_length = True
-    rel_accept = 1e-12          # see newton.py: the 1/l⁴ floor
 
     def __init__(self, N, psi0, psiN, L, alpha, beta, turns=(0.0, 0.0)):
         self.N, self.psi0, self.psiN = int(N), float(psi0), float(psiN)
@@ -59,6 +58,10 @@ class MinVariationSystem:
 
     def link_length(self, x):
         return x[-1]
+
+    def floor_trusted(self, x):
+        """The 1/l⁴ of (10) sets the round-off floor (see newton.py)."""
+        return True
 
     def _d(self, x):
         ext = _extended(self.psi0, x[:self.N - 1], self.psiN, self.turns)
@@ -130,7 +133,6 @@ class SimilarityMinVariationSystem:
 
     n_multipliers = 1
     free_length = False
-    rel_accept = 1e-12
 
     def __init__(self, N, psi0, psiN, alpha, beta, turns=(0.0, 0.0)):
         self.N, self.psi0, self.psiN = int(N), float(psi0), float(psiN)
@@ -148,6 +150,9 @@ class SimilarityMinVariationSystem:
 
     def link_length(self, x):
         return 1.0
+
+    def floor_trusted(self, x):
+        return True
 
     def _d(self, x):
         ext = _extended(self.psi0, x[:self.N - 1], self.psiN, self.turns)

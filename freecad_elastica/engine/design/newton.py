@@ -44,7 +44,7 @@ def relative_residual(J, x, r):
     return float(np.max(np.abs(r) / np.maximum(scale, 1e-300)))
 
 
-def newton(system, x0, tol=1e-11, max_iter=80, n_angles=None, accept=1e-9, rel_accept=None):
+def newton(system, x0, tol=1e-11, max_iter=80, n_angles=None, accept=1e-9, rel_accept=1e-12):
     """Solve system.residual(x) = 0 from x0; convergence when max |residual| <= tol.
 
     When no step can decrease the residual any more, the point counts as
@@ -53,15 +53,14 @@ def newton(system, x0, tol=1e-11, max_iter=80, n_angles=None, accept=1e-9, rel_a
     can lie above 1e-9: the Ψ-equations of (10) divide a fourth difference by
     l⁴, so with N = 100 links over a unit span round-off alone is ~1e-7.
 
-    ``rel_accept`` defaults to the system's ``rel_accept``: 1e-12 where the
-    floor is structural (the 1/l² and 1/l⁴ of (2), (4), (10), (12)), 0 for the
-    turn-limited systems with m > 1, whose terms only grow huge when turns
-    pass the limit — there a stall means the limit cannot be kept.
+    The relative test is used only where the system says the floor is
+    structural (``system.floor_trusted(x)``): always for (2), (4), (10), (12)
+    (their 1/l² and 1/l⁴), and for (6), (8) only while no turn passes the
+    limit by more than 2 % — beyond it the terms u^{2m} explode, and a stall
+    there means the limit cannot be kept, not round-off.
 
     ``n_angles`` is how many leading entries of x are angles (capped steps).
     """
-    if rel_accept is None:
-        rel_accept = getattr(system, "rel_accept", 0.0)
     x = np.array(x0, dtype=float)
     n_angles = len(x) if n_angles is None else n_angles
     r = _eval(system, x)
@@ -91,24 +90,24 @@ def newton(system, x0, tol=1e-11, max_iter=80, n_angles=None, accept=1e-9, rel_a
                 break
             t *= 0.5
         if not accepted:
-            return _at_floor(x, r, J, it, tol, accept, rel_accept,
+            return _at_floor(system, x, r, J, it, tol, accept, rel_accept,
                              "Newton stalled (no step decreases the residual)")
         x, r = xt, rt
         if float(np.max(np.abs(r))) <= tol:
             return NewtonOutcome(x, float(np.max(np.abs(r))), it, True,
                                  "converged in %d Newton steps" % it)
-    return _at_floor(x, r, J, max_iter, tol, accept, rel_accept,
+    return _at_floor(system, x, r, J, max_iter, tol, accept, rel_accept,
                      "no convergence in %d Newton steps" % max_iter)
 
 
-def _at_floor(x, r, J, it, tol, accept, rel_accept, why):
+def _at_floor(system, x, r, J, it, tol, accept, rel_accept, why):
     """Outcome when Newton can go no further: converged if at the accepted level or round-off."""
     res = float(np.max(np.abs(r)))
     if res <= max(tol, accept):
         return NewtonOutcome(x, res, it, True, "converged in %d Newton steps (%s at %.1e)"
                              % (it, why.split(" (")[0].lower(), res))
     rel = relative_residual(J, x, r) if J is not None else np.inf
-    if rel <= rel_accept:
+    if rel <= rel_accept and system.floor_trusted(x):
         return NewtonOutcome(x, res, it, True,
                              "converged to round-off in %d Newton steps (relative residual "
                              "%.1e; the terms are too large for an absolute %.0e)"

@@ -29,7 +29,6 @@ class SimilaritySystem:
         self.N, self.psi0, self.psiN = int(N), float(psi0), float(psiN)
         self.alpha, self.beta = float(alpha), float(beta)
         self.K, self.m = float(K), int(m)
-        self.rel_accept = 1e-12 if self.m == 1 else 0.0
 
     def angles(self, x):
         return np.concatenate(([self.psi0], x[:self.N - 1], [self.psiN]))
@@ -43,6 +42,10 @@ class SimilaritySystem:
 
     def link_length(self, x):
         return 1.0
+
+    def floor_trusted(self, x):
+        """Round-off, not an exceeded limit, explains a stall (see newton.py)."""
+        return self.m == 1 or float(np.max(np.abs(np.diff(self.angles(x))))) <= 1.02 * self.K
 
     def energy(self, x):
         """Energy (7) ((3) for K = m = α = 1, β = 0)."""
