@@ -128,3 +128,29 @@ def test_printed_fig11_length_formula_is_a_misprint():
     drawn = float(np.sum(np.hypot(*np.diff(ref, axis=0).T)))
     assert length == pytest.approx(drawn, rel=1e-4)
     assert abs(printed - drawn) > 1.0
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("m", [10, 100])
+def test_turns_follow_the_continuum_first_integral(name, m):
+    """Why the m = 100 design keeps inside the limit: the continuous problem
+    min ∫[α(κ/K)^{2m} + β] ds with free length has the first integral
+    (2m − 1)α(κ/K)^{2m} = β(1 − cos(ψ − γ)), γ the direction of the line,
+    where (λ₁, λ₂) = −β(cos γ, sin γ).  Hence |κ| <= K·(2β/((2m − 1)α))^{1/(2m)}
+    (0.977K for m = 100, α = β = 1).  Derived here, not taken from the engine;
+    the discrete design meets it to O(1/N)."""
+    p0, pN, L, _ = CASES[name]
+    H, lam = [], []
+    for N in (32, 128):
+        r = design((0, 0), p0, (L, 0), pN, N, kind="turn_limited", K=K, m=m, beta=1.0)
+        assert r.converged
+        l1, l2 = r.multipliers["lambda1"], r.multipliers["lambda2"]
+        g = math.atan2(-l2, -l1)
+        u = np.diff(r.paper_angles) / (r.paper_link_length * K)
+        mid = 0.5 * (r.paper_angles[1:] + r.paper_angles[:-1])
+        H.append(np.max(np.abs((2 * m - 1) * u ** (2 * m) - (1 - np.cos(mid - g)))))
+        lam.append(abs(math.hypot(l1, l2) - 1.0))
+        bound = (2.0 / (2 * m - 1)) ** (1.0 / (2 * m))
+        assert np.max(np.abs(u)) <= bound * (1 + 0.01)
+    assert H[1] < H[0] / 2.5 and H[1] < 0.02, H
+    assert lam[1] < lam[0] / 2.5 and lam[1] < 0.01, lam
