@@ -26,8 +26,11 @@ turn-limited ones; the defaults reproduce those *shapes* at any scale):
 * K > 0: for turn_limited a *curvature* limit (1/length; the turn limit per
   joint is lK), default 6/L; for similarity_turn_limited a turn *angle* per
   joint (radians, l = 1), default 0.4 (Figs. 17–20).  Not used by the others.
-* m: a positive integer, the penalty exponent of C_{K,m}; default 100.  With
-  m = 100 a turn may exceed the limit by a few per cent (1.02^200 ≈ 52).
+* m: a positive integer, the penalty exponent of C_{K,m}; default 100.  At an
+  optimum the turns stay below lK·(2β/((2m − 1)α))^{1/(2m)} — 0.977·lK for
+  m = 100 and α = β — by the first integral of the continuous problem (to
+  O(1/N), tests/engine/test_design_clc.py), so the limit holds unless
+  β > (2m − 1)α/2.
 * end_turns = (θ₀, θ_{N+1}) for the minimum-variation kinds: Ψ_{−1} = Ψ₀ − θ₀,
   Ψ_{N+1} = Ψ_N + θ_{N+1}; default (0, 0), as in all of the paper's examples.
 """
