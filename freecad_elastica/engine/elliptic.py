@@ -241,8 +241,12 @@ def amplitude(u, k):
 def quarter_period(k):
     """K(k): K(k) for k < 1, inf at k = 1, the paper's K(1/k)/(2k) for k > 1."""
     k = _check_modulus(k)
-    safe = np.where(k < 1.0, k, np.where(k > 1.0, 1.0 / np.maximum(k, 1.0), 0.0))
-    big_k = complete(safe)[0]
+    above = k > 1.0
+    safe = np.where(k < 1.0, k, np.where(above, 1.0 / np.maximum(k, 1.0), 0.0))
+    # complementary modulus of 1/k as √((k-1)(k+1))/k, accurate just above 1
+    kp = np.where(above, np.sqrt(np.maximum(k - 1.0, 0.0) * (k + 1.0)) / np.maximum(k, 1.0),
+                  np.sqrt(np.maximum((1.0 - safe) * (1.0 + safe), 0.0)))
+    big_k = complete(safe, kp)[0]
     out = np.where(k < 1.0, big_k, np.where(k > 1.0, big_k / (2.0 * k), np.inf))
     return out[()] if out.ndim == 0 else out
 

@@ -6,8 +6,8 @@ partial derivatives of sn, cn, dn with respect to the modulus at fixed argument
 (forward-mode differentiation through the recursion):
 
 * :func:`descend` for small moduli, 0 <= k < 1/√2.  Gauss's transformation
-  k -> k₁ = (1 - k')/(1 + k') = k²/(1 + k')² is applied until k_N < 1e-8;
-  there sn = sin, cn = cos, dn = 1, E(y) = y to rounding, and the functions
+  k -> k₁ = (1 - k')/(1 + k') = k²/(1 + k')² is applied until k_N < 3e-5;
+  there sn, cn, dn, E are sin, cos, 1, y plus their first-order terms in k_N², and the functions
   are rebuilt level by level with
 
       sn(w,k) = (1+k₁) s / (1 + k₁s²),  cn(w,k) = c d / (1 + k₁s²),
@@ -26,8 +26,8 @@ partial derivatives of sn, cn, dn with respect to the modulus at fixed argument
       E(u,k)  = [2E(v,M) + 2p v - M² s c/d] / (1 + p),
 
   with v = u/(1 + p) and s, c, d = sn, cn, dn(v, M).  The step is repeated
-  (p_{n+1} = p_n²/(1 + M_n)²) until |p| < 1e-11, where the functions are
-  tanh, sech, sech and E = tanh.  Every map in this chain is analytic in k
+  (p_{n+1} = p_n²/(1 + M_n)²) until |p| < 2e-7, where the functions are
+  tanh, sech, sech and E = tanh plus first-order terms in p².  Every map in this chain is analytic in k
   across k = 1 (p passes through 0), so values *and* k-derivatives are smooth
   there; nothing divides by k'² = 1 - k².  The identities hold for p < 0 by
   analytic continuation in p, which is how k in (1, √2] is reached directly.
@@ -40,10 +40,10 @@ import math
 
 import numpy as np
 
-#: below this modulus the Gauss chain stops (sin/cos are then exact to ~k²/4)
-DESCEND_TOL = 1e-8
-#: below this |p| the Landen chain stops (tanh/sech are then exact to ~|p|^1.5)
-ASCEND_TOL = 1e-11
+#: below this modulus the Gauss chain stops (first order in k² leaves O(k⁴))
+DESCEND_TOL = 3e-5
+#: below this |p| the Landen chain stops (first order in p² leaves O(p²/16))
+ASCEND_TOL = 2e-7
 #: the two schemes meet at the self-complementary modulus
 BAND_LO = math.sqrt(0.5)
 BAND_HI = math.sqrt(2.0)
@@ -51,6 +51,60 @@ BAND_HI = math.sqrt(2.0)
 
 def _any_above(values, tol):
     return bool(np.any(np.abs(values) > tol))
+
+
+def _near_zero(y, k, dk, dlog, want_dk):
+    """Bottom of the Gauss chain: first order in k², error O(k⁴).
+
+    sn = sin y - (k²/4)(y - sin y cos y) cos y, cn = cos y + (k²/4)(...) sin y,
+    dn = 1 - (k²/2) sin²y, E = y - (k²/2)(y - sin y cos y).  ``dk`` is
+    ∂k/∂k₀ of the original modulus and ``dlog`` = ∂ log(y/x)/∂k₀.
+    """
+    sy, cy = np.sin(y), np.cos(y)
+    h = 0.25 * k * k
+    w = y - sy * cy
+    s = sy - h * w * cy
+    c = cy + h * w * sy
+    d = 1.0 - 2.0 * h * sy * sy
+    e = y - 2.0 * h * w
+    if not want_dk:
+        return s, c, d, e, None, None, None
+    dy = y * dlog
+    g = 0.5 * k * dk * w            # ∂/∂k of the k² terms, times dk
+    ds = c * d * dy - g * cy
+    dc = -s * d * dy + g * sy
+    dd = -k * k * s * c * dy - k * dk * sy * sy
+    return s, c, d, e, ds, dc, dd
+
+
+def _near_one(y, p, dp, dlog, want_dk):
+    """Top of the Landen chain, modulus √(1 - p²): first order in m₁ = p².
+
+    Abramowitz & Stegun 16.15 with A = sinh y cosh y:
+    sn = tanh y + (m₁/4)(A - y) sech²y, cn = sech y - (m₁/4)(A - y) tanh y sech y,
+    dn = sech y + (m₁/4)(A + y) tanh y sech y, and (integrating dn²)
+    E = tanh y + (m₁/4)(y(1 + tanh²y) - tanh y).  On the reduced range
+    e^{2|y|} <= 4/|p|, so the neglected terms are O(p²) relative.
+    """
+    t = np.tanh(y)
+    z = np.exp(-np.abs(y))
+    h = 2.0 * z / (1.0 + z * z)              # sech without overflow
+    q = 0.25 * p * p
+    # (A -/+ y)·tanh·sech = tanh²/sech -/+ y tanh sech; tiny where sech underflows
+    big = t * t / np.maximum(h, 1e-300)
+    yth = y * t * h
+    s = t + q * (t - y * h * h)
+    c = h - q * (big - yth)
+    d = h + q * (big + yth)
+    e = t + q * (y * (1.0 + t * t) - t)
+    if not want_dk:
+        return s, c, d, e, None, None, None
+    dy = y * dlog
+    dq = 0.5 * p * dp
+    ds = c * d * dy + dq * (t - y * h * h)
+    dc = -s * d * dy - dq * (big - yth)
+    dd = -(1.0 - p * p) * s * c * dy + dq * (big + yth)
+    return s, c, d, e, ds, dc, dd
 
 
 def descend(x, k, want_dk=False):
@@ -72,18 +126,7 @@ def descend(x, k, want_dk=False):
         dlog = dlog - dk1 / (1.0 + k1)
         levels.append((k1, dk1, scale))
         kn, dkn = k1, dk1
-    y = scale * x
-    s, c = np.sin(y), np.cos(y)
-    d = np.ones_like(y)
-    e = y
-    ds = dc = dd = None
-    if want_dk:
-        dy = y * dlog
-        # first-order terms of sn, cn, dn in the bottom modulus k_N: their
-        # values are below rounding, but with no level at all (k < 1e-8) their
-        # k-derivatives, O(k), are the whole answer
-        g = 0.5 * kn * dkn * (y - s * c)
-        ds, dc, dd = c * (dy - g), s * (g - dy), -kn * dkn * s * s
+    s, c, d, e, ds, dc, dd = _near_zero(scale * x, kn, dkn, dlog, want_dk)
     # climb back: level (q, dq, scale_q) rebuilds modulus k_n from k_{n+1} = q
     for q, dq, sc_q in reversed(levels):
         s2 = s * s
@@ -122,17 +165,7 @@ def ascend(x, k, want_dk=False):
         m = np.sqrt((1.0 - p) * (1.0 + p))
         # p_{n+1} = (1 - M)/(1 + M) = p²/(1 + M)², dp_{n+1}/dp_n = 2p/((1+M)² M)
         p, dp = p * p / (1.0 + m) ** 2, dp * 2.0 * p / ((1.0 + m) ** 2 * m)
-    y = scale * x
-    s = np.tanh(y)
-    c = 1.0 / np.cosh(y)
-    d = c
-    e = s
-    ds = dc = dd = None
-    if want_dk:
-        dy = y * dlog
-        ds = c * c * dy
-        dc = -s * c * dy
-        dd = dc
+    s, c, d, e, ds, dc, dd = _near_one(scale * x, p, dp, dlog, want_dk)
     for q, dq, sc_q in reversed(levels):
         r = s * c / d
         g = q / d
