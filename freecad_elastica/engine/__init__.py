@@ -15,3 +15,4 @@ from .circular_arc import CircularArc  # noqa: F401
 from .initializer import InitialGuess, initial_guess  # noqa: F401
 from .design import DesignResult, design  # noqa: F401
 from .discrete import DiscreteElastica, fit_discrete  # noqa: F401
+from .continuous_fit import fit  # noqa: F401

@@ -59,12 +59,22 @@ def minimize(fun, x0, *, eq=None, n_eq=0, lower=None, upper=None, ftol_rel=1e-15
     def violation(x):
         if not n_eq:
             return 0.0
-        c, _ = eq(x)
-        return float(np.max(np.abs(c)))
+        try:
+            c, _ = eq(x)
+        except (ArithmeticError, ValueError, np.linalg.LinAlgError):
+            return np.inf
+        c = np.abs(c)
+        return float(np.max(c)) if np.all(np.isfinite(c)) else np.inf
+
+    failure = {}
 
     def objective(x, grad):
         best["evals"] += 1
-        f, g = fun(x)
+        try:
+            f, g = fun(x)
+        except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+            failure["error"] = exc
+            raise nlopt.ForcedStop() from None
         if not np.isfinite(f) or not np.all(np.isfinite(g)):
             f, g = 1e300, np.zeros(n)
         if grad.size > 0:
@@ -76,7 +86,13 @@ def minimize(fun, x0, *, eq=None, n_eq=0, lower=None, upper=None, ftol_rel=1e-15
         return float(f)
 
     def constraints(result, x, grad):
-        c, jac = eq(x)
+        try:
+            c, jac = eq(x)
+        except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+            failure["error"] = exc
+            raise nlopt.ForcedStop() from None
+        if not (np.all(np.isfinite(c)) and np.all(np.isfinite(jac))):
+            c, jac = np.full(n_eq, 1e6), np.zeros((n_eq, n))
         result[:] = c
         if grad.size > 0:
             grad[:] = jac
@@ -106,7 +122,8 @@ def minimize(fun, x0, *, eq=None, n_eq=0, lower=None, upper=None, ftol_rel=1e-15
         converged = np.isfinite(f)
     except (RuntimeError, ValueError) as exc:  # nlopt.ForcedStop or bad numbers inside SLSQP
         x, f, viol = best["x"], best["f"], best["viol"]
-        message = "SLSQP stopped (%s): kept the best feasible point found" % exc
+        message = "SLSQP stopped (%s): kept the best feasible point found" % (
+            failure.get("error", exc))
         converged = False
     if not np.isfinite(f):  # no feasible point was ever seen
         x = best["x"]

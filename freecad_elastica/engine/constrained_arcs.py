@@ -1,0 +1,66 @@
+"""Lines and circular arcs that meet prescribed end conditions exactly.
+
+The elastica family's closure contains the straight segment (k = 0) and the
+circular arc (k → ∞, λ = 0 in (2.1)).  With end conditions a constrained
+optimum can lie on that boundary — e.g. a nearly circular curve with fixed
+ends and tangents, where the elastica fits improve without bound as
+k → ∞.  So the fitter also offers these exact candidates:
+
+* ends fixed: the one-parameter family of arcs through both end points,
+  indexed by the angle α between the start tangent and the chord
+  (α = 0 is the chord itself); the best α for the orthogonal L² distance is
+  found by bounded scalar minimization.
+* ends and start tangent fixed: the unique arc through both ends leaving the
+  start at the given angle (a candidate when its end tangent also matches).
+
+An arc with half-turn α over a chord c has swept angle 2α, length
+|c|·α / sin α and curvature 2α / length (signed: α > 0 turns left).
+"""
+
+import math
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from .circular_arc import CircularArc
+from .elastica import Elastica
+from .fit_projection import foot_parameters
+
+
+def arc_through_ends(start, end, alpha):
+    """The arc (or, for α = 0, the segment) from start to end leaving at chord angle + α."""
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    chord = end - start
+    c = float(np.hypot(*chord))
+    beta = math.atan2(chord[1], chord[0])
+    if abs(alpha) < 1e-12:
+        return Elastica.line(start, end)
+    length = c * alpha / math.sin(alpha)
+    return CircularArc.through(start, beta + alpha, 2.0 * alpha / length, length)
+
+
+def _orthogonal_objective(curve, pts, weights, tau0):
+    tau = foot_parameters(curve, pts, tau0, iterations=20)
+    tau[0], tau[-1] = 0.0, 1.0
+    d = curve.points(tau) - pts
+    return 0.5 * float(np.dot(weights, np.einsum("ij,ij->i", d, d)))
+
+
+def best_arc_through_ends(pts, weights, tau0):
+    """The arc through the first and last sample closest to the sample (orthogonal L²)."""
+    def f(alpha):
+        return _orthogonal_objective(arc_through_ends(pts[0], pts[-1], alpha), pts, weights, tau0)
+
+    res = minimize_scalar(f, bounds=(-3.0, 3.0), method="bounded",
+                          options={"xatol": 1e-12, "maxiter": 200})
+    return arc_through_ends(pts[0], pts[-1], float(res.x))
+
+
+def arc_with_start_tangent(pts, start_angle):
+    """The arc through both end samples leaving the first at ``start_angle``."""
+    chord = pts[-1] - pts[0]
+    beta = math.atan2(chord[1], chord[0])
+    alpha = (start_angle - beta + math.pi) % (2.0 * math.pi) - math.pi
+    if abs(abs(alpha) - math.pi) < 1e-9:
+        return None
+    return arc_through_ends(pts[0], pts[-1], alpha)

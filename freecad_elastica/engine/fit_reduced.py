@@ -1,0 +1,213 @@
+"""The fit of Brander et al. §4 reduced to the three shape parameters (k, s0, ell).
+
+Write points as complex numbers.  The elastica is γ(t) = a·ζ_k(s0 + ℓt) + b
+with a = S·e^{iφ} and b = x0 + i·y0 (§2.2).  For fixed q = (k, s0, ℓ) the
+objective F of §4,
+
+    F = ½ Σ_i w_i |a·Z_i + b − X_i|²,   Z_i = ζ_k(s0 + ℓ·τ_i),
+
+is a linear least-squares problem in (a, b), and the end conditions are
+linear in (a, b) or fix arg(a).  Eliminating (a, b) (variable projection,
+Golub–Pereyra) leaves a problem in q alone; by the envelope theorem the
+gradient of the reduced F is the partial derivative at the optimal (a, b).
+The four end-condition modes:
+
+``free``             a, b: weighted least squares; no constraint.
+``ends``             γ(0) = X_first, γ(1) = X_last fix a and b:
+                     a = (X_last − X_first) / (ζ(s1) − ζ(s0)), b = X_first − a·ζ(s0).
+``tangents``         the end tangent *directions* are prescribed: the angle
+                     of γ' is arg(a) + θ_ζ(s) (+ π when ℓ < 0), so
+                     arg(a) = θ_A − θ_ζ(s0) (− π) is fixed by q, S ≥ 0 and b
+                     are least squares, and the one constraint in q is the
+                     total turning θ_ζ(s1) − θ_ζ(s0) = θ_B − θ_A.
+``ends+tangents``    a, b from the ends; two constraints: the start angle and
+                     the total turning.
+
+θ_ζ is the continuous tangent angle of the basic elastica ζ_k, so the
+turning constraint counts whole turns: a blade that turns 2π + δ is not
+confused with one that turns δ.
+"""
+
+import numpy as np
+
+from .elastica import Elastica, basic_zeta_partials
+
+MODES = ("free", "ends", "tangents", "ends+tangents")
+
+
+def wrap_angle(x):
+    """x reduced to (−π, π]."""
+    return np.pi - np.mod(np.pi - x, 2.0 * np.pi)
+
+
+def signed_zeta_partials(s, k):
+    """(ζ_k, ∂ζ/∂s, ∂ζ/∂k) for any real k, negative k included.
+
+    ζ_k(s) = (2E(s,k) − s, 2k(1 − cn(s,k))) and E, cn depend on k² only, so
+    ζ_{−k} is the mirror image (x, −y) of ζ_k: the x part is even in k, the
+    y part odd.  Letting the optimizer pass through k = 0 this way avoids a
+    bound there; :meth:`ReducedProblem.elastica` maps a negative k back to
+    the paper's k >= 0 by (−k, s0, ℓ, a) ≡ (k, −s0, −ℓ, −a), which follows
+    from ζ_k(−s) = −conj(ζ_k(s)).
+    """
+    z, zs, zk = basic_zeta_partials(s, abs(k))
+    if k < 0:
+        flip = np.array([1.0, -1.0])
+        z, zs, zk = z * flip, zs * flip, -zk * flip
+    return z, zs, zk
+
+
+def basic_theta_partials(s, k):
+    """θ_ζ(s), ∂θ_ζ/∂s = 2k·cn(s) (the curvature of ζ_k, cf. (2.4)) and ∂θ_ζ/∂k.
+
+    Any real k: θ_{−k} = −θ_k (the mirror image), so ∂θ/∂k is even in k.
+    """
+    s = np.atleast_1d(np.asarray(s, dtype=float))
+    basic = Elastica(k=abs(k), s0=0.0, ell=1.0, S=1.0, phi=0.0, x0=0.0, y0=0.0)
+    theta = basic.tangent_angle(s)
+    jac = basic.tangent_angle_jacobian(s)  # columns (k, s0, ell, S, phi, x0, y0)
+    sign = -1.0 if k < 0 else 1.0
+    return sign * theta, sign * jac[:, 1], jac[:, 0]
+
+
+def _complex(v):
+    return v[..., 0] + 1j * v[..., 1]
+
+
+class ReducedProblem:
+    """F(q) and its constraints for one sample, one mode and a fixed ℓ sign.
+
+    ``tau`` are the curve parameters matched to the samples (τ_0 = 0 and
+    τ_{n−1} = 1); ``theta_a``, ``turning`` are the prescribed start tangent
+    angle and total turning θ_B − θ_A (used by the tangent modes).
+    """
+
+    def __init__(self, points, weights, tau, mode, *, theta_a=0.0, turning=0.0):
+        if mode not in MODES:
+            raise ValueError("unknown mode %r" % mode)
+        self.X = _complex(np.asarray(points, dtype=float))
+        self.w = np.asarray(weights, dtype=float)
+        self.tau = np.asarray(tau, dtype=float)
+        self.mode = mode
+        self.theta_a = float(theta_a)
+        self.turning = float(turning)
+        self.n_eq = {"free": 0, "ends": 0, "tangents": 1, "ends+tangents": 2}[mode]
+        self._cache_q = None
+        self._cache = None
+        self.evaluations = 0
+
+    # -- evaluation ---------------------------------------------------------
+    def _evaluate(self, q):
+        q = np.asarray(q, dtype=float)
+        if self._cache_q is not None and np.array_equal(q, self._cache_q):
+            return self._cache
+        self.evaluations += 1
+        if not np.all(np.isfinite(q)):  # a wild trial step: report it as hopeless
+            out = {"F": np.inf, "grad": np.zeros(3), "a": 0.0, "b": 0.0,
+                   "dr": np.zeros((len(self.tau), 3)), "theta": np.zeros(2),
+                   "dtheta0": np.zeros(3), "dtheta1": np.zeros(3), "da": np.zeros(3)}
+            self._cache_q, self._cache = q.copy(), out
+            return out
+        k, s0, ell = q
+        s = np.concatenate([s0 + ell * self.tau, [s0, s0 + ell]])
+        z, zs, zk = signed_zeta_partials(s, k)
+        Z, Zs, Zk = _complex(z), _complex(zs), _complex(zk)
+        n = len(self.tau)
+        # dZ/dq: columns k, s0, ell (for the samples and the two ends)
+        dZ = np.stack([Zk, Zs, Zs * np.concatenate([self.tau, [0.0, 1.0]])], axis=1)
+        out = {"Z": Z[:n], "dZ": dZ[:n], "Z0": Z[n], "Z1": Z[n + 1],
+               "dZ0": dZ[n], "dZ1": dZ[n + 1]}
+        if "tangents" in self.mode:
+            th, ths, thk = basic_theta_partials([s0, s0 + ell], k)
+            out["theta"] = th
+            out["dtheta0"] = np.array([thk[0], ths[0], 0.0])
+            out["dtheta1"] = np.array([thk[1], ths[1], ths[1]])
+        with np.errstate(all="ignore"):  # degenerate q (a chord of zero length) gives inf/NaN,
+            getattr(self, "_solve_" + self.mode.replace("+", "_"))(out, ell)  # SLSQP backs off
+        self._cache_q, self._cache = q.copy(), out
+        return out
+
+    def _finish(self, out, a, b, dr):
+        """Objective and gradient from residuals r and their q-derivatives dr."""
+        r = a * out["Z"] + b - self.X
+        out["a"], out["b"], out["r"] = a, b, r
+        out["F"] = 0.5 * float(np.dot(self.w, (r * r.conjugate()).real))
+        out["grad"] = np.real(np.einsum("i,i,ij->j", self.w, r.conjugate(), dr))
+        out["dr"] = dr
+
+    def _solve_free(self, out, ell):
+        Z, X, w = out["Z"], self.X, self.w
+        W = w.sum()
+        Zc = Z - np.dot(w, Z) / W
+        Xc = X - np.dot(w, X) / W
+        D = float(np.dot(w, (Zc * Zc.conjugate()).real))
+        a = np.dot(w, Zc.conjugate() * Xc) / D if D > 0 else 0.0
+        b = np.dot(w, X - a * Z) / W
+        # envelope theorem: (a, b) optimal, differentiate through Z only
+        self._finish(out, a, b, a * out["dZ"])
+
+    def _solve_ends(self, out, ell):
+        X0, X1 = self.X[0], self.X[-1]
+        chord = out["Z1"] - out["Z0"]
+        a = (X1 - X0) / chord
+        b = X0 - a * out["Z0"]
+        da = -a * (out["dZ1"] - out["dZ0"]) / chord
+        out["da"] = da
+        # r_i = a (Z_i − Z0) + X0 − X_i
+        dr = da[None, :] * (out["Z"] - out["Z0"])[:, None] + a * (out["dZ"] - out["dZ0"][None, :])
+        self._finish(out, a, b, dr)
+
+    def _solve_tangents(self, out, ell):
+        phi = self.theta_a - out["theta"][0] - (np.pi if ell < 0 else 0.0)
+        U = np.exp(1j * phi)
+        dphi = -out["dtheta0"]
+        Z, X, w = out["Z"], self.X, self.w
+        W = w.sum()
+        Zc = Z - np.dot(w, Z) / W
+        Xc = X - np.dot(w, X) / W
+        D = float(np.dot(w, (Zc * Zc.conjugate()).real))
+        S = float(np.real(np.dot(w, (U * Zc).conjugate() * Xc))) / D if D > 0 else 0.0
+        a = S * U
+        b = np.dot(w, X - a * Z) / W
+        # envelope theorem in (S, b): q enters through Z and through U = e^{iφ(q)}
+        dr = a * out["dZ"] + (1j * a * Z)[:, None] * dphi[None, :]
+        self._finish(out, a, b, dr)
+
+    def _solve_ends_tangents(self, out, ell):
+        self._solve_ends(out, ell)
+
+    # -- NLopt-facing callables -------------------------------------------
+    def fun(self, q):
+        out = self._evaluate(q)
+        return out["F"], out["grad"]
+
+    def eq(self, q):
+        """Equality constraints (radians) and their Jacobian in q."""
+        out = self._evaluate(q)
+        c_turn = out["theta"][1] - out["theta"][0] - self.turning
+        j_turn = out["dtheta1"] - out["dtheta0"]
+        if self.mode == "tangents":
+            return np.array([c_turn]), j_turn[None, :]
+        a = out["a"]
+        flip = np.pi if q[2] < 0 else 0.0
+        c_start = wrap_angle(np.angle(a) + out["theta"][0] + flip - self.theta_a)
+        j_start = np.imag(out["da"] / a) + out["dtheta0"]
+        return np.array([c_start, c_turn]), np.vstack([j_start, j_turn])
+
+    def gauss_newton_hessian(self, q):
+        """Re(drᴴ W dr): the Gauss–Newton model of ∇²F, used to precondition SLSQP."""
+        dr = self._evaluate(q)["dr"]
+        return np.real(np.einsum("i,ij,ik->jk", self.w, dr.conjugate(), dr))
+
+    def elastica(self, q):
+        """The full 7-parameter Elastica for q with its optimal (a, b), k >= 0."""
+        out = self._evaluate(q)
+        a, b = out["a"], out["b"]
+        S = abs(a)
+        if not (S > 0 and np.isfinite(S)) or q[2] == 0:
+            return None
+        k, s0, ell = (float(v) for v in q)
+        if k < 0:  # the mirror image: (−k, s0, ℓ, a) ≡ (k, −s0, −ℓ, −a)
+            k, s0, ell, a = -k, -s0, -ell, -a
+        return Elastica(k=k, s0=s0, ell=ell, S=float(S), phi=float(np.angle(a)),
+                        x0=float(b.real), y0=float(b.imag))

@@ -1,0 +1,80 @@
+"""The twelve cubic Béziers (issue 2): fit converges in every mode and finds the best elastica.
+
+"Best" is checked against an exhaustive multi-start search: the same local
+solver started from a grid over the shape space (k, s0, ℓ), taking the
+smallest objective found.  The default ``fit`` must be at least as good
+(to a relative 1e-6) as that search.
+"""
+
+import numpy as np
+import pytest
+
+from freecad_elastica.engine import Elastica, fit
+from freecad_elastica.engine.examples import BEZIERS, bezier_points
+from freecad_elastica.engine.elliptic import quarter_period
+
+MODES = {
+    "free": dict(),
+    "ends": dict(fix_endpoints=True),
+    "ends+tangents": dict(fix_endpoints=True, fix_tangents=True),
+}
+
+
+def _grid_starts(pts):
+    """A coarse grid of start curves over the shape space."""
+    chord = np.hypot(*(pts[-1] - pts[0]))
+    starts = []
+    for k in (0.3, 0.6, 0.85, 0.95, 0.99, 1.01, 1.1, 1.5, 2.5):
+        K = float(quarter_period(k))
+        P = 4 * K
+        for s0 in np.linspace(0.0, P, 6, endpoint=False):
+            for ell in (0.25 * P, 0.5 * P, -0.5 * P, 1.0 * P):
+                starts.append(Elastica(k=k, s0=s0, ell=ell, S=chord / abs(ell), phi=0.0,
+                                       x0=pts[0, 0], y0=pts[0, 1]))
+    return starts
+
+
+@pytest.mark.parametrize("mode", list(MODES))
+@pytest.mark.parametrize("name", list(BEZIERS))
+def test_bezier_fit_converges(name, mode):
+    pts = bezier_points(name, 200)
+    result = fit(pts, **MODES[mode])
+    L = result.length
+    assert result.converged, result.message
+    assert "evaluation limit" not in result.message
+    assert np.isfinite(result.R4) and result.R4 < 0.1
+    # the reported distance is the real one: recompute it independently, densely
+    from scipy.spatial import cKDTree
+    dense = result.elastica.points(np.linspace(0, 1, 20001))
+    d = cKDTree(dense).query(pts)[0].max()
+    assert abs(d - result.max_distance) <= 1e-4 * L
+    if mode != "free":
+        ends = result.elastica.points(np.array([0.0, 1.0]))
+        assert np.hypot(*(ends[0] - pts[0])) <= 1e-9 * L
+        assert np.hypot(*(ends[1] - pts[-1])) <= 1e-9 * L
+    if mode == "ends+tangents":
+        # tangents of the Bézier itself, from its control polygon (exact)
+        c = np.asarray(BEZIERS[name], dtype=float)
+        ta = np.arctan2(*(c[1] - c[0])[::-1])
+        tb = np.arctan2(*(c[3] - c[2])[::-1])
+        th = result.elastica.tangent_angle(np.array([0.0, 1.0]))
+        wrap = lambda x: (x + np.pi) % (2 * np.pi) - np.pi
+        # the fit matches the tangents estimated from the samples; those are
+        # within 1e-6 rad of the exact Bézier tangents at 200 samples
+        assert abs(wrap(th[0] - ta)) <= 1e-5
+        assert abs(wrap(th[1] - tb)) <= 1e-5
+        assert result.constraint_violation <= 1e-9
+
+
+@pytest.mark.parametrize("mode", list(MODES))
+@pytest.mark.parametrize("name", list(BEZIERS))
+def test_bezier_fit_is_global(name, mode):
+    pts = bezier_points(name, 120)
+    best = fit(pts, **MODES[mode])
+    searched = []
+    for start in _grid_starts(pts):
+        try:
+            searched.append(fit(pts, start=start, **MODES[mode]).objective)
+        except ValueError:
+            continue
+    assert best.objective <= min(searched) * (1 + 1e-6) + 1e-12 * best.length ** 3
