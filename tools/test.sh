@@ -20,11 +20,7 @@ run_pytest() {  # name, pytest arguments...
 }
 
 run_pytest "engine tests" tests/engine
-if [ -d tests/freecad ]; then
-  run_pytest "headless FreeCAD tests" tests/freecad
-fi
-if [ -f tests/gui/run_gui_tests.sh ]; then
-  echo "=== GUI tests (xvfb-run)"
-  bash tests/gui/run_gui_tests.sh || { echo "GUI tests: FAILED"; status=1; }
-fi
+run_pytest "headless FreeCAD tests" tests/freecad
+echo "=== GUI tests (FreeCAD under xvfb-run)"
+sh tests/freecad/gui/run.sh || { echo "GUI tests: FAILED"; status=1; }
 exit $status
