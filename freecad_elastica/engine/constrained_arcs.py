@@ -12,6 +12,9 @@ k → ∞.  So the fitter also offers these exact candidates:
   found by bounded scalar minimization.
 * ends and start tangent fixed: the unique arc through both ends leaving the
   start at the given angle (a candidate when its end tangent also matches).
+* both tangent directions fixed (ends free): the arc's shape is fixed by the
+  start angle and the turning θ_B − θ_A, so its radius and position are a
+  linear least-squares problem, alternated with foot-point pairing.
 
 An arc with half-turn α over a chord c has swept angle 2α, length
 |c|·α / sin α and curvature 2α / length (signed: α > 0 turns left).
@@ -64,3 +67,35 @@ def arc_with_start_tangent(pts, start_angle):
     if abs(abs(alpha) - math.pi) < 1e-9:
         return None
     return arc_through_ends(pts[0], pts[-1], alpha)
+
+
+def arc_with_tangents(pts, weights, tau0, start_angle, turning, rounds=6):
+    """The arc leaving at ``start_angle`` and turning by ``turning`` closest to the sample.
+
+    γ(t) = b + S·R_φ·ζ_∞(ℓt) with ℓ = turning and φ fixed; for the samples'
+    parameters t_i the best radius S and centre offset b are linear least
+    squares; the t_i are then re-paired with foot points, a few rounds.
+    """
+    if abs(turning) < 1e-12:
+        return Elastica.line(pts[0], pts[-1])
+    phi = start_angle - (math.pi if turning < 0 else 0.0)
+    X = pts[:, 0] + 1j * pts[:, 1]
+    U = complex(math.cos(phi), math.sin(phi))
+    tau = np.array(tau0, dtype=float)
+    arc = None
+    for _ in range(rounds):
+        s = turning * tau
+        Z = U * (np.sin(s) + 1j * (1.0 - np.cos(s)))
+        W = weights.sum()
+        Zc = Z - np.dot(weights, Z) / W
+        Xc = X - np.dot(weights, X) / W
+        S = float(np.real(np.dot(weights, Zc.conjugate() * Xc)) / np.dot(weights, np.abs(Zc) ** 2))
+        if not S > 0:
+            return arc
+        b = np.dot(weights, X - S * Z) / W
+        arc = CircularArc(math.inf, 0.0, turning, S, phi, b.real, b.imag)
+        tau = foot_parameters(arc, pts, tau, iterations=20)
+        t0, t1 = tau[0], tau[-1]
+        if not t1 > t0:
+            break
+    return arc

@@ -26,7 +26,7 @@ import numpy as np
 
 from .elastica import Elastica
 from .errors import ElasticaError
-from .constrained_arcs import arc_with_start_tangent, best_arc_through_ends
+from .constrained_arcs import arc_with_start_tangent, arc_with_tangents, best_arc_through_ends
 from .fit_polish import polish
 from .fit_projection import foot_parameters, recut
 from .fit_reduced import ReducedProblem, wrap_angle
@@ -134,7 +134,8 @@ def _restore(red, q, M, iterations=40):
         if np.max(np.abs(c)) < 1e-14:
             break
         Jm = J @ M
-        dy = -Jm.T @ np.linalg.lstsq(Jm @ Jm.T, c, rcond=None)[0]
+        with np.errstate(all="ignore"):
+            dy = -Jm.T @ np.linalg.lstsq(Jm @ Jm.T, c, rcond=None)[0]
         norm = np.linalg.norm(dy)
         if not np.isfinite(norm):
             break
@@ -324,6 +325,8 @@ def fit(points, *, fix_endpoints=False, fix_tangents=False, start=None, max_iter
     max_eval = int(max_iter) if max_iter else DEFAULT_MAX_EVAL
     problem = _Problem(pts, mode, tangents)
     qs, degenerate, residuals, init_curve = _start_shapes(problem, pts, start)
+    if tangents is None:
+        _exact_tangents_of_degenerate(problem, pts, degenerate)
 
     first = []
     for q in _distinct(qs):
@@ -361,11 +364,32 @@ def fit(points, *, fix_endpoints=False, fix_tangents=False, start=None, max_iter
     return _choose(problem, pts, candidates, residuals, init_curve, mode)
 
 
+def _exact_tangents_of_degenerate(problem, pts, degenerate):
+    """Take the end tangents from an exact line/arc when the samples lie on one.
+
+    The tangents estimated from samples carry an error (~1e-8 rad on an exact
+    arc), which would make the exact arc miss a 1e-9 rad tangent constraint
+    and leave an elastica 1e-3 mm away as the answer.  When a degenerate
+    candidate passes through every sample (to 1e-10·L), its tangents *are*
+    the input curve's.
+    """
+    L = problem.geom.length * problem.scale
+    for curve in degenerate:
+        tau = foot_parameters(curve, pts, problem.tau0, iterations=30)
+        if np.hypot(*(curve.points(tau) - pts).T).max() <= 1e-10 * L:
+            th = curve.tangent_angle(np.array([0.0, 1.0]))
+            problem.theta_a, problem.theta_b = float(th[0]), float(th[1])
+            problem.turning = problem.theta_b - problem.theta_a
+            return
+
+
 def _constrained_degenerate(problem, pts, mode):
     """Exact lines/arcs meeting the end conditions (see :mod:`.constrained_arcs`)."""
+    w = problem.weights * problem.scale
+    if mode == "tangents":
+        return [arc_with_tangents(pts, w, problem.tau0, problem.theta_a, problem.turning)]
     if not mode.startswith("ends"):
         return []
-    w = problem.weights * problem.scale
     out = [best_arc_through_ends(pts, w, problem.tau0)]
     if "tangents" in mode:
         arc = arc_with_start_tangent(pts, problem.theta_a)
@@ -405,6 +429,8 @@ def _choose(problem, pts, candidates, residuals, init_curve, mode):
         if out is None and viol > 1e-9:
             continue  # an exact line/arc that cannot meet the asked end conditions
         scored.append((F, curve, out, iters, tau, dist, cons, viol))
+    if not scored:
+        raise ElasticaError("no curve meeting the asked end conditions was found")
     scored.sort(key=lambda item: item[0])
     F, curve, out, iters, tau, dist, cons, viol = scored[0]
     L = float(problem.geom.length * problem.scale)

@@ -190,8 +190,9 @@ class ReducedProblem:
             return np.array([c_turn]), j_turn[None, :]
         a = out["a"]
         flip = np.pi if q[2] < 0 else 0.0
-        c_start = wrap_angle(np.angle(a) + out["theta"][0] + flip - self.theta_a)
-        j_start = np.imag(out["da"] / a) + out["dtheta0"]
+        with np.errstate(all="ignore"):  # a = 0 at degenerate q: NaN, caught by the caller
+            c_start = wrap_angle(np.angle(a) + out["theta"][0] + flip - self.theta_a)
+            j_start = np.imag(out["da"] / a) + out["dtheta0"]
         return np.array([c_start, c_turn]), np.vstack([j_start, j_turn])
 
     def gauss_newton_hessian(self, q):

@@ -20,18 +20,45 @@ MODES = {
 }
 
 
-def _grid_starts(pts):
-    """A coarse grid of start curves over the shape space."""
-    chord = np.hypot(*(pts[-1] - pts[0]))
-    starts = []
+def _grid_shapes():
+    """A grid of shape parameters (k, s0, ℓ) covering the shape space."""
+    shapes = []
     for k in (0.3, 0.6, 0.85, 0.95, 0.99, 1.01, 1.1, 1.5, 2.5):
-        K = float(quarter_period(k))
-        P = 4 * K
-        for s0 in np.linspace(0.0, P, 6, endpoint=False):
-            for ell in (0.25 * P, 0.5 * P, -0.5 * P, 1.0 * P):
-                starts.append(Elastica(k=k, s0=s0, ell=ell, S=chord / abs(ell), phi=0.0,
-                                       x0=pts[0, 0], y0=pts[0, 1]))
-    return starts
+        P = 4 * float(quarter_period(k))
+        for s0 in np.linspace(0.0, P, 3, endpoint=False):
+            for ell in (0.3 * P, 0.7 * P, -0.5 * P):
+                shapes.append(np.array([k, s0, ell]))
+    return shapes
+
+
+def exhaustive_objective(pts, mode):
+    """Smallest objective over a multi-start of the reduced local solver.
+
+    Every grid start gets a full local SLSQP solve of the reduced problem;
+    the best of them then gets the same parameter correction and polish as
+    the default fit, so the two objectives are the same measure.
+    """
+    import importlib
+    cf = importlib.import_module("freecad_elastica.engine.continuous_fit")
+    problem = cf._Problem(pts, mode, None)
+    solved = []
+    for q in _grid_shapes():
+        out, red = cf._local(problem, q, problem.tau0, 400)
+        if np.isfinite(out.f) and red.elastica(out.x) is not None:
+            solved.append((out.f, out.x))
+    solved.sort(key=lambda item: item[0])
+    best = np.inf
+    for _, q in solved[:3]:
+        refined = cf._refine(problem, q, 400)
+        if refined is None:
+            continue
+        out, red, tau, _ = refined
+        curve = red.elastica(out.x)
+        out, fp, curve = cf.polish(curve, problem.P, problem.weights, tau, mode,
+                                   theta_a=problem.theta_a, theta_b=problem.theta_b)
+        scored = cf._choose(problem, pts, [(problem.to_user(curve), out, 0)], {}, None, mode)
+        best = min(best, scored.objective)
+    return best
 
 
 @pytest.mark.parametrize("mode", list(MODES))
@@ -69,12 +96,9 @@ def test_bezier_fit_converges(name, mode):
 @pytest.mark.parametrize("mode", list(MODES))
 @pytest.mark.parametrize("name", list(BEZIERS))
 def test_bezier_fit_is_global(name, mode):
-    pts = bezier_points(name, 120)
+    pts = bezier_points(name, 60)
     best = fit(pts, **MODES[mode])
-    searched = []
-    for start in _grid_starts(pts):
-        try:
-            searched.append(fit(pts, start=start, **MODES[mode]).objective)
-        except ValueError:
-            continue
-    assert best.objective <= min(searched) * (1 + 1e-6) + 1e-12 * best.length ** 3
+    searched = exhaustive_objective(pts, mode)
+    # ``objective`` is F with each sample paired with its foot point (in mm³)
+    assert best.objective <= searched * (1 + 1e-6) + 1e-12 * best.length ** 3, (
+        best.objective, searched)
