@@ -1,7 +1,6 @@
 """``python -m freecad_elastica fit FILE``: fit one elastica, a discrete one, or a piecewise chain."""
 
 import json
-import sys
 
 from .point_files import read_points
 
@@ -52,6 +51,12 @@ def _summary(result):
     return "\n".join(lines)
 
 
+def _write(path, text):
+    with open(path, "w", encoding="utf-8") as handle:
+        handle.write(text)
+    print("wrote %s" % path)
+
+
 def run(args):
     from ..engine import fit
 
@@ -66,9 +71,7 @@ def run(args):
         result = fit(points, fix_endpoints=args.fix_endpoints, fix_tangents=args.fix_tangents)
     print(_summary(result))
     if args.json:
-        with open(args.json, "w", encoding="utf-8") as handle:
-            json.dump(result.to_dict(), handle, indent=1)
-        print("wrote %s" % args.json)
+        _write(args.json, json.dumps(result.to_dict(), indent=1))
     if args.plot:
         from .plotting import plot_fit
         plot_fit(args.plot, points, result)
@@ -85,18 +88,10 @@ def _run_piecewise(args, points):
           % (len(result.segments), result.max_distance, args.piecewise, result.converged,
              result.message))
     print(result.table.to_csv())
-    if args.table_csv:
-        with open(args.table_csv, "w", encoding="utf-8") as handle:
-            handle.write(result.table.to_csv())
-        print("wrote %s" % args.table_csv)
-    if args.table_json:
-        with open(args.table_json, "w", encoding="utf-8") as handle:
-            handle.write(result.table.to_json())
-        print("wrote %s" % args.table_json)
-    if args.json:
-        with open(args.json, "w", encoding="utf-8") as handle:
-            json.dump(result.to_dict(), handle, indent=1)
-        print("wrote %s" % args.json)
+    for path, text in ((args.table_csv, result.table.to_csv), (args.table_json, result.table.to_json),
+                       (args.json, lambda: json.dumps(result.to_dict(), indent=1))):
+        if path:
+            _write(path, text())
     if args.plot:
         from .plotting import plot_piecewise
         plot_piecewise(args.plot, points, result)
