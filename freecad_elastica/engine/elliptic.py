@@ -108,51 +108,69 @@ def _split(k, func, u, want_dk):
 
 def _below_one(u, k, want_dk):
     """0 <= k <= 1: reduce by 2K, evaluate, undo the reduction."""
-    kk = np.minimum(k, 0.5)                        # placeholder where k == 1
-    big_k, big_e, dk_big, de_big = complete(np.where(k < 1.0, k, kk))
-    finite = k < 1.0
-    period = np.where(finite, 2.0 * big_k, np.inf)
-    j = np.where(finite, np.rint(u / np.where(finite, period, 1.0)), 0.0)
-    x = u - j * np.where(finite, period, 0.0)
-    s, c, d, e, ds, dc, dd, de = _split(k, _core, x, want_dk)
+    if isinstance(k, float):
+        if k < 1.0:
+            big_k, big_e, dk_big, de_big = complete(k)
+            period, e_period, dperiod, de_period = 2 * big_k, 2 * big_e, 2 * dk_big, 2 * de_big
+        else:                                       # k = 1: no period at all
+            period = e_period = dperiod = de_period = 0.0
+    else:
+        finite = k < 1.0
+        big_k, big_e, dk_big, de_big = complete(np.where(finite, k, 0.5))
+        period = np.where(finite, 2.0 * big_k, 0.0)
+        e_period = np.where(finite, 2.0 * big_e, 0.0)
+        dperiod = np.where(finite, 2.0 * dk_big, 0.0)
+        de_period = np.where(finite, 2.0 * de_big, 0.0)
+    return _reduced(u, k, want_dk, period, e_period, dperiod, de_period, False)
+
+
+def _reduced(u, k, want_dk, period, e_period, dperiod, de_period, above):
+    """Evaluate on u = x + j·period and undo the reduction (period 0: none).
+
+    Below 1, sn and cn change sign with j; above 1 (period 4K), sn and dn do.
+    ∂/∂k at fixed u also moves the reduced argument: ∂x/∂k = -j·∂period/∂k.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        j = np.rint(u / period)
+    j = np.where(np.isfinite(j), j, 0.0)
+    shifted = bool(np.any(j))
+    x = u - j * period if shifted else u
+    s, c, d, e, ds, dc, dd, de = _split(k, _core, x, want_dk) if not above else \
+        _core(x, k, want_dk)
+    if not shifted:
+        return s, c, d, e, j, ds, dc, dd, de
     sig = _parity(j)
-    e_total = e + j * np.where(finite, 2.0 * big_e, 0.0)
+    e_total = e + j * e_period
+    sn = sig * s
+    cn, dn = (c, sig * d) if above else (sig * c, d)
     if not want_dk:
-        return sig * s, sig * c, d, e_total, j, None, None, None, None
-    # ∂/∂k at fixed u also moves the reduced argument: ∂x/∂k = -j·2K'(k)
-    dx = -j * np.where(finite, 2.0 * dk_big, 0.0)
+        return sn, cn, dn, e_total, j, None, None, None, None
+    dx = -j * dperiod
     ds = sig * (ds + dx * c * d)
-    dc = sig * (dc - dx * s * d)
+    dc = dc - dx * s * d
     dd = dd - dx * k * k * s * c
-    de = de + dx * d * d + j * np.where(finite, 2.0 * de_big, 0.0)
-    return sig * s, sig * c, d, e_total, j, ds, dc, dd, de
+    if above:
+        dd = sig * dd
+    else:
+        dc = sig * dc
+    de = de + dx * d * d + j * de_period
+    return sn, cn, dn, e_total, j, ds, dc, dd, de
 
 
 def _just_above_one(u, k, want_dk):
     """1 < k <= √2: reduce by 4K (paper's K), evaluate by the ascending chain."""
     kappa = 1.0 / k
     # complementary modulus of 1/k, √(1 - 1/k²), without the cancellation
-    big_k, big_e, dk_big, de_big = complete(kappa, np.sqrt((k - 1.0) * (k + 1.0)) / k)
+    kp = (math.sqrt if isinstance(k, float) else np.sqrt)((k - 1.0) * (k + 1.0)) / k
+    big_k, big_e, dk_big, de_big = complete(kappa, kp)
     period = 2.0 * big_k / k                           # 4K(k) = 2K(1/k)/k
     e_period = 2.0 * k * big_e + 2.0 * big_k * (1.0 - k * k) / k
-    j = np.rint(u / period)
-    x = u - j * period
-    s, c, d, e, ds, dc, dd, de = _core(x, k, want_dk)
-    sig = _parity(j)
-    e_total = e + j * e_period
-    if not want_dk:
-        return sig * s, c, sig * d, e_total, j, None, None, None, None
     dkappa = -kappa * kappa
     dperiod = 2.0 * dk_big * dkappa / k - period / k
     de_period = (2.0 * big_e + 2.0 * k * de_big * dkappa
                  + 2.0 * dk_big * dkappa * (1.0 - k * k) / k
                  + 2.0 * big_k * (-1.0 / (k * k) - 1.0))
-    dx = -j * dperiod
-    ds = sig * (ds + dx * c * d)
-    dc = dc - dx * s * d
-    dd = sig * (dd - dx * k * k * s * c)
-    de = de + dx * d * d + j * de_period
-    return sig * s, c, sig * d, e_total, j, ds, dc, dd, de
+    return _reduced(u, k, want_dk, period, e_period, dperiod, de_period, True)
 
 
 def _far_above_one(u, k, want_dk):

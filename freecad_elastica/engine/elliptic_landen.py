@@ -36,6 +36,7 @@ Derivatives returned are ∂/∂k of sn, cn, dn at fixed argument; the caller
 gets ∂E/∂k from identities (see :mod:`.elliptic`).
 """
 
+import functools
 import math
 
 import numpy as np
@@ -50,7 +51,13 @@ BAND_HI = math.sqrt(2.0)
 
 
 def _any_above(values, tol):
+    if isinstance(values, float):            # the common scalar-k case, cheaply
+        return abs(values) > tol
     return bool(np.any(np.abs(values) > tol))
+
+
+def _sqrt(x):
+    return math.sqrt(x) if isinstance(x, float) else np.sqrt(x)
 
 
 def _near_zero(y, k, dk, dlog, want_dk):
@@ -118,7 +125,7 @@ def descend(x, k, want_dk=False):
     kn, dkn = k, 1.0
     scale, dlog = 1.0, 0.0           # x_n = scale·x, dlog = ∂ log(scale)/∂k
     while _any_above(kn, DESCEND_TOL):
-        kp = np.sqrt((1.0 - kn) * (1.0 + kn))
+        kp = _sqrt((1.0 - kn) * (1.0 + kn))
         k1 = (kn / (1.0 + kp)) ** 2
         # dk1/dk_n = 2k/((1+k')² k'), finite for k < 1/√2
         dk1 = dkn * 2.0 * kn / ((1.0 + kp) ** 2 * kp)
@@ -162,7 +169,7 @@ def ascend(x, k, want_dk=False):
         levels.append((p, dp, scale))
         if not _any_above(p, ASCEND_TOL):
             break
-        m = np.sqrt((1.0 - p) * (1.0 + p))
+        m = _sqrt((1.0 - p) * (1.0 + p))
         # p_{n+1} = (1 - M)/(1 + M) = p²/(1 + M)², dp_{n+1}/dp_n = 2p/((1+M)² M)
         p, dp = p * p / (1.0 + m) ** 2, dp * 2.0 * p / ((1.0 + m) ** 2 * m)
     s, c, d, e, ds, dc, dd = _near_one(scale * x, p, dp, dlog, want_dk)
@@ -183,6 +190,27 @@ def ascend(x, k, want_dk=False):
     return s, c, d, e, ds, dc, dd
 
 
+@functools.lru_cache(maxsize=256)
+def _complete_scalar(k, kp):
+    """:func:`complete` for one float modulus, cached: fits reuse a few k often."""
+    a, b = 1.0, kp
+    csum, power = 0.5 * k * k, 0.5
+    for _ in range(40):
+        c = 0.5 * (a - b)
+        a, b = 0.5 * (a + b), math.sqrt(a * b)
+        power *= 2.0
+        csum += power * c * c
+        if not abs(c) > 1e-17 * a:
+            break
+    big_k = 0.5 * math.pi / a
+    big_e = big_k * (1.0 - csum)
+    if k < 1e-3:
+        return (big_k, big_e, 0.5 * math.pi * (0.5 * k + 0.5625 * k ** 3),
+                -0.5 * math.pi * (0.5 * k + 0.1875 * k ** 3))
+    kp2 = kp * kp
+    return big_k, big_e, (big_e - kp2 * big_k) / (k * kp2), (big_e - big_k) / k
+
+
 def complete(k, kp=None):
     """K(k), E(k) and their k-derivatives for 0 <= k < 1 (floats or arrays).
 
@@ -192,6 +220,10 @@ def complete(k, kp=None):
     dK/dk = (E - k'²K)/(k k'²) and dE/dk = (E - K)/k, replaced by their
     Maclaurin series below k = 1e-3 where those quotients cancel.
     """
+    if isinstance(k, float) and (kp is None or isinstance(kp, float)):
+        if kp is None:
+            kp = math.sqrt((1.0 - k) * (1.0 + k))
+        return _complete_scalar(k, kp)
     k = np.asarray(k, dtype=float)
     if kp is None:
         kp = np.sqrt((1.0 - k) * (1.0 + k))
