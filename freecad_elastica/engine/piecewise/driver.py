@@ -9,7 +9,7 @@ Pipeline:
    in arc length, for the segmentation search.
 3. Segmentation (``segmentation``): greedy longest acceptable pieces, then
    merges; §5's plain bisection is run on the same fitter for comparison.
-   Single pieces are fitted by ``engine.fit.fit`` with their ends held at
+   Single pieces are fitted by ``engine.continuous_fit.fit`` with their ends held at
    the input's points and (G1, G2) tangent angles, the same angle on both
    sides of a breakpoint, so the segmentation is already a G1 chain.
 4. Joint fit (``joint_fit``) of the whole chain against (a thinning of)
@@ -40,7 +40,7 @@ from .joint_fit import Ends, joint_fit
 from .result import assemble
 
 #: points of the working sample used by the segmentation search
-WORK_POINTS = 360
+WORK_POINTS = 400
 #: part of the tolerance a single piece may use in the segmentation
 MARGIN = {"G0": 0.8, "G1": 0.8, "G2": 0.55}
 CONTINUITIES = ("G0", "G1", "G2")
@@ -59,7 +59,7 @@ def _positive(name, value):
 
 
 def _lead_fit(pts, *, fix_endpoints, fix_tangents, tangents):
-    from ..fit import fit
+    from ..continuous_fit import fit
     return fit(pts, fix_endpoints=fix_endpoints, fix_tangents=fix_tangents,
                tangents=tangents if fix_tangents else None)
 
@@ -99,7 +99,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     ``max_length``.  ``compare_bisection`` also runs §5's plain bisection
     and reports its piece count as ``bisection_segments``.
     ``single_fit`` replaces the single-piece fitter (default
-    ``engine.fit.fit``).  Returns a :class:`PiecewiseResult`.
+    ``engine.continuous_fit.fit``).  Returns a :class:`PiecewiseResult`.
     """
     if continuity not in CONTINUITIES:
         raise ElasticaError("continuity must be one of %s; got %r" % (", ".join(CONTINUITIES),
@@ -136,14 +136,16 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     limits_n = limits.scaled(L)
 
     work = _working_indices(s, closed, WORK_POINTS)
-    angles = np.array([local_frame(P, s, int(i), closed)[0] for i in work])
-    fitter = segmentation.SpanFitter(P[work], angles, closed=closed, continuity=continuity,
+    angles = (np.array([local_frame(P, s, int(i), closed, side=-1)[0] for i in work]),
+              np.array([local_frame(P, s, int(i), closed, side=1)[0] for i in work]))
+    fitter = segmentation.SpanFitter(P[work], s[work], angles, closed=closed, continuity=continuity,
                                      tolerance=tol_n, margin=MARGIN[continuity],
                                      limits=limits_n, single_fit=single_fit)
     last = len(work) - 1
     cands = segmentation.greedy(fitter, 0, last, max_segments=max_segments,
                                 min_pieces=2 if closed else 1)
     cands = segmentation.merge(fitter, cands, closed=closed)
+    cands = segmentation.balance(fitter, cands)
     greedy_count = len(cands)
     bisection_count = None
     if compare_bisection:
@@ -152,13 +154,14 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
 
     ends = Ends()
     if hold_ends and not closed:
-        ends = Ends(P[0].copy(), float(angles[0]), P[-1].copy(), float(angles[-1]))
+        ends = Ends(P[0].copy(), float(angles[1][0]), P[-1].copy(), float(angles[0][-1]))
     data_pts = P[:-1] if closed else P
 
     while True:
         templates = [_template(c, fitter) for c in cands]
         outcome = joint_fit(templates, data_pts, closed=closed, continuity=continuity,
-                            ends=ends, limits=limits_n, scale=tol_n)
+                            ends=ends, limits=limits_n, scale=tol_n,
+                            owner=_owner(cands, work, len(data_pts), closed))
         dev, owner, dist = _deviations(outcome.pieces, data_pts, closed)
         worst = int(np.argmax(dev))
         if dev[worst] <= tol_n or len(cands) >= max_segments:
@@ -173,6 +176,18 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                     continuity=continuity, limits=limits, tolerance=tol, centre=centre,
                     scale=L, greedy_count=greedy_count, bisection_count=bisection_count,
                     fits=fitter.fits, hold_ends=hold_ends and not closed)
+
+
+def _owner(cands, work, n_data, closed):
+    """Piece index of every input sample from the breakpoints (working indices → input)."""
+    owner = np.zeros(n_data, dtype=int)
+    n_work = len(work) - 1 if closed else len(work)
+    for p, c in enumerate(cands):
+        lo = work[c.i % n_work] + (c.i // n_work) * n_data if closed else work[c.i]
+        hi = work[c.j % n_work] + (c.j // n_work) * n_data if closed else work[c.j]
+        idx = np.arange(lo, hi + 1)
+        owner[idx % n_data if closed else idx] = p
+    return owner
 
 
 def _template(cand, fitter):

@@ -23,11 +23,12 @@ from scipy.spatial import cKDTree
 DENSE = 257
 
 
-def foot_points(piece, pts, iterations=4, t=None):
+def foot_points(piece, pts, iterations=4, t=None, extend=0.0):
     """Parameters t ∈ [0, 1] of the nearest points of ``piece`` to ``pts`` and the distances.
 
     Without a start ``t`` the search starts from the nearest of ``DENSE``
-    samples of the piece.
+    samples of the piece.  ``extend`` > 0 lets t run over
+    [−extend, 1 + extend]: the same elastica continued past its ends.
     """
     pts = np.asarray(pts, dtype=float)
     if t is None:
@@ -40,17 +41,22 @@ def foot_points(piece, pts, iterations=4, t=None):
         g = piece.points(t)
         v = piece.velocity(t)
         step = np.einsum("ij,ij->i", pts - g, v) / np.maximum(np.einsum("ij,ij->i", v, v), 1e-300)
-        t = np.clip(t + step, 0.0, 1.0)
+        t = np.clip(t + step, -extend, 1.0 + extend)
     d = np.hypot(*(piece.points(t) - pts).T)
     return t, d
 
 
-def assign_to_chain(pieces, pts, closed=False):
+def assign_to_chain(pieces, pts, closed=False, extend=0.0):
     """For each point, the nearest piece, its foot parameter and distance.
 
     Candidates are the piece whose dense sample is nearest and its two
     neighbours (cyclically when ``closed``), so points near a join go to the
-    piece that really is nearest.
+    piece that really is nearest.  With ``extend`` > 0 the pieces are
+    compared as continued past their ends (see ``foot_points``): a sample
+    near a join goes to the piece whose *elastica* passes nearest, so that
+    a join sitting in the wrong place is pulled to where the data change
+    from one elastica to the next.  The returned t is then clamped to
+    [0, 1] and the distance is to the continued curve.
     """
     m = len(pieces)
     grid = np.linspace(0.0, 1.0, DENSE)
@@ -69,7 +75,8 @@ def assign_to_chain(pieces, pts, closed=False):
             sel = np.flatnonzero(cand == i)
             if not len(sel):
                 continue
-            t, d = foot_points(pieces[i], pts[sel])
+            t, d = foot_points(pieces[i], pts[sel], extend=extend)
+            t = np.clip(t, 0.0, 1.0)
             better = d < best_d[sel]
             best_d[sel[better]] = d[better]
             best_t[sel[better]] = t[better]
@@ -104,23 +111,34 @@ def piece_to_input(piece, poly, samples=None):
     return float(np.max(polyline_distance(piece.points(np.linspace(0, 1, n)), poly)))
 
 
-def local_frame(pts, s, i, closed=False, half=4):
-    """Tangent angle and curvature of the sampled curve at sample ``i`` (local cubic fit)."""
+def local_frame(pts, s, i, closed=False, half=4, side=0):
+    """Tangent angle and curvature of the sampled curve at sample ``i`` (local cubic fit).
+
+    ``side`` = 0 centres the window on i; −1 / +1 use only samples before /
+    after i (one-sided), which is what a piece ending / starting at i needs
+    when the curvature jumps there (a G1 join of two elastica): a centred
+    fit across the jump biases the tangent by O(h·Δκ).
+    """
     n = len(pts)
+    width = 2 * half
+    offs = {0: np.arange(-half, half + 1), -1: np.arange(-width, 1), 1: np.arange(0, width + 1)}[side]
     if closed:
         # pts[-1] repeats pts[0]; work on the n-1 distinct points cyclically
         m = n - 1
         L = s[-1]
-        offs = np.arange(-half, half + 1)
         j = (i + offs) % m
         sj = s[j] - s[i % m]
         sj = np.where(offs > 0, np.where(sj < 0, sj + L, sj), np.where(sj > 0, sj - L, sj))
         P = pts[j]
     else:
-        lo = max(0, min(i - half, n - 2 * half - 1))
-        hi = min(n, lo + 2 * half + 1)
-        sj = s[lo:hi] - s[i]
-        P = pts[lo:hi]
+        idx = i + offs
+        if idx[0] < 0:
+            idx = idx - idx[0]
+        if idx[-1] > n - 1:
+            idx = idx - (idx[-1] - (n - 1))
+        idx = idx[(idx >= 0) & (idx < n)]
+        sj = s[idx] - s[i]
+        P = pts[idx]
     deg = min(3, len(sj) - 1)
     scale = max(np.max(np.abs(sj)), 1e-300)
     V = np.vander(sj / scale, deg + 1, increasing=True)

@@ -27,11 +27,17 @@ import numpy as np
 
 from . import pieces as pc
 from .blade import inequalities
+from .chart import ChartedProblem
 from .geometry import assign_to_chain, foot_points, wrap_angle
+
+#: how far (in t) pieces are continued when samples are re-assigned between rounds
+EXTEND = 0.25
 from .solver import gauss_newton, minimize
 
 #: most data samples per piece in one SLSQP run (more cost time, not accuracy)
 PER_PIECE = 120
+#: foot-point steps per residual evaluation
+FOOT_STEPS = 6
 
 
 @dataclasses.dataclass
@@ -99,8 +105,27 @@ class _Chain:
             n += 2 + (self.ends.end_angle is not None)
         return n
 
+    def _ends_of(self, parts, x):
+        """Per piece: points, angles, curvatures at t = 0 and 1 with Jacobians (one call each)."""
+        key = x.tobytes()
+        if getattr(self, "_ends_key", None) == key:
+            return self._ends_val
+        need_angle = self.order >= 1 or self.ends.start_angle is not None \
+            or self.ends.end_angle is not None
+        vals = []
+        for i, piece in enumerate(parts):
+            v = {"p": pc.points_and_jac(piece, np.array([0.0, 1.0]), self.masks[i])}
+            if need_angle:
+                v["a"] = pc.angle_and_jac(piece, np.array([0.0, 1.0]), self.masks[i])
+            if self.order >= 2:
+                v["k"] = pc.curvature_and_jac(piece, np.array([0.0, 1.0]), self.masks[i])
+            vals.append(v)
+        self._ends_key, self._ends_val = key, vals
+        return vals
+
     def eq(self, x):
         parts = self.build(x)
+        ev = self._ends_of(parts, x)
         rows, jacs = [], []
 
         def add(value, blocks):
@@ -111,28 +136,25 @@ class _Chain:
             jacs.append(row)
 
         for i, j in self.joins():
-            pa, ja = pc.points_and_jac(parts[i], 1.0, self.masks[i])
-            pb, jb = pc.points_and_jac(parts[j], 0.0, self.masks[j])
+            (pa, ja), (pb, jb) = ev[i]["p"], ev[j]["p"]
             for c in range(2):
-                add(pa[0, c] - pb[0, c], [(i, ja[0, c]), (j, -jb[0, c])])
+                add(pa[1, c] - pb[0, c], [(i, ja[1, c]), (j, -jb[0, c])])
             if self.order >= 1:
-                aa, ga = pc.angle_and_jac(parts[i], 1.0, self.masks[i])
-                ab, gb = pc.angle_and_jac(parts[j], 0.0, self.masks[j])
-                add(wrap_angle(aa[0] - ab[0]), [(i, ga[0]), (j, -gb[0])])
+                (aa, ga), (ab, gb) = ev[i]["a"], ev[j]["a"]
+                add(wrap_angle(aa[1] - ab[0]), [(i, ga[1]), (j, -gb[0])])
             if self.order >= 2:
-                ka, ga = pc.curvature_and_jac(parts[i], 1.0, self.masks[i])
-                kb, gb = pc.curvature_and_jac(parts[j], 0.0, self.masks[j])
-                add(ka[0] - kb[0], [(i, ga[0]), (j, -gb[0])])
-        for which, t, point, angle in ((0, 0.0, self.ends.start_point, self.ends.start_angle),
-                                       (self.m - 1, 1.0, self.ends.end_point, self.ends.end_angle)):
+                (ka, ga), (kb, gb) = ev[i]["k"], ev[j]["k"]
+                add(ka[1] - kb[0], [(i, ga[1]), (j, -gb[0])])
+        for which, t, point, angle in ((0, 0, self.ends.start_point, self.ends.start_angle),
+                                       (self.m - 1, 1, self.ends.end_point, self.ends.end_angle)):
             if point is None:
                 continue
-            p, jp = pc.points_and_jac(parts[which], t, self.masks[which])
+            p, jp = ev[which]["p"]
             for c in range(2):
-                add(p[0, c] - point[c], [(which, jp[0, c])])
+                add(p[t, c] - point[c], [(which, jp[t, c])])
             if angle is not None:
-                a, ga = pc.angle_and_jac(parts[which], t, self.masks[which])
-                add(wrap_angle(a[0] - angle), [(which, ga[0])])
+                a, ga = ev[which]["a"]
+                add(wrap_angle(a[t] - angle), [(which, ga[t])])
         return np.array(rows, dtype=float), np.array(jacs, dtype=float).reshape(len(rows), 7 * self.m)
 
     def ineq(self, x):
@@ -178,11 +200,17 @@ def _piece_data(owner, tau, pts, lengths, per_piece):
 
 
 def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
-              rounds=4, per_piece=PER_PIECE, max_eval=300):
+              rounds=4, per_piece=PER_PIECE, max_eval=300, max_iter=60, xtol=1e-13, owner=None):
     """Fit the chain started at ``templates`` to ``pts`` (normalized coordinates).
 
     ``scale`` is the distance regarded as O(1) in the objective (the
     tolerance): F is divided by scale² to keep SLSQP's numbers moderate.
+    ``owner`` (piece index per sample) fixes which samples each piece
+    fits — the segmentation's split — and then only the foot parameters are
+    re-projected between rounds; without it samples are re-assigned to the
+    nearest continued piece.  (The distance objective is flat along the
+    chain where a join slides, so the split, not the solver, decides where
+    the joins go.)
     """
     pts = np.asarray(pts, dtype=float)
     chain = _Chain(templates, closed, continuity, ends, limits)
@@ -191,12 +219,21 @@ def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
     n_eq, n_ineq = chain.n_eq(), chain.n_ineq()
     lower = chain.bounds()
     evaluations, message, converged, f_prev = 0, "", True, np.inf
-    owner, tau, _ = assign_to_chain(chain.build(x), pts, closed)
+    fixed = owner is not None
+    if fixed:
+        owner = np.asarray(owner, dtype=int)
+        tau = _project(chain.build(x), pts, owner)
+    else:
+        owner, tau, _ = assign_to_chain(chain.build(x), pts, closed)
     for _ in range(rounds):
         lengths = [pc.length_and_grad(p)[0] for p in chain.build(x)]
         data = _piece_data(owner, tau, pts, lengths, per_piece)
         res = _residuals(chain, data, pts, scale)
-        x, ev, ok, message = gauss_newton(res, x, eq=chain.eq if n_eq else None, lower=lower)
+        charted = ChartedProblem(chain, res)
+        y, ev, ok, message = gauss_newton(charted.residuals, charted.y0(x),
+                                          eq=charted.eq if n_eq else None, lower=lower,
+                                          max_iter=max_iter, xtol=xtol)
+        x = charted.x_of(y)[0]
         evaluations += ev
         if limits.active:
             # blade limits are inequalities: SLSQP from the Gauss-Newton point
@@ -208,7 +245,10 @@ def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
             evaluations += out.evaluations
         converged = ok
         f = 0.5 * float(np.sum(res(x)[0] ** 2))
-        new_owner, new_tau, _ = assign_to_chain(chain.build(x), pts, closed)
+        if fixed:
+            new_owner, new_tau = owner, _project(chain.build(x), pts, owner)
+        else:
+            new_owner, new_tau, _ = assign_to_chain(chain.build(x), pts, closed, extend=EXTEND)
         counts = np.bincount(new_owner, minlength=m)
         moved = float(np.max(np.abs(new_tau - tau))) if np.array_equal(new_owner, owner) else 1.0
         if np.all(counts >= 3):
@@ -228,6 +268,16 @@ def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
                         violation=viol)
 
 
+def _project(parts, pts, owner):
+    """Foot parameters of each sample on its own piece."""
+    tau = np.zeros(len(pts))
+    for i, piece in enumerate(parts):
+        sel = np.flatnonzero(owner == i)
+        if len(sel):
+            tau[sel] = foot_points(piece, pts[sel])[0]
+    return tau
+
+
 def _residuals(chain, data, pts, scale):
     """Distance residuals of the samples to their pieces, foot points re-projected each call.
 
@@ -245,10 +295,18 @@ def _residuals(chain, data, pts, scale):
             if not len(sel):
                 continue
             x = pts[sel]
-            t, _ = foot_points(parts[i], x, iterations=3, t=feet[i])
+            t = feet[i]
+            for _ in range(FOOT_STEPS):  # foot-point Gauss-Newton steps, then the final frame
+                g, v, jac = pc.frame_and_jac(parts[i], t, chain.masks[i])
+                step = np.einsum("ij,ij->i", x - g, v) / np.maximum(np.einsum("ij,ij->i", v, v),
+                                                                    1e-300)
+                t_new = np.clip(t + step, 0.0, 1.0)
+                if np.max(np.abs(t_new - t)) < 1e-13:
+                    break
+                t = t_new
+            else:
+                g, v, jac = pc.frame_and_jac(parts[i], t, chain.masks[i])
             feet[i] = t
-            g, jac = pc.points_and_jac(parts[i], t, chain.masks[i])
-            v = np.asarray(parts[i].velocity(t), dtype=float).reshape(-1, 2)
             nrm = np.column_stack([-v[:, 1], v[:, 0]]) / np.maximum(np.hypot(*v.T), 1e-300)[:, None]
             sw = np.sqrt(w) / scale
             inner = (t > 0.0) & (t < 1.0)
@@ -281,11 +339,11 @@ def _polish(chain, x, steps=4):
     """
     for _ in range(steps):
         c, jac = chain.eq(x)
-        if np.max(np.abs(c)) < 1e-15:
+        if np.max(np.abs(c)) < 1e-15 or not (np.all(np.isfinite(c)) and np.all(np.isfinite(jac))):
             break
         dx = np.linalg.lstsq(jac, c, rcond=None)[0]
         trial = x - dx
-        if np.max(np.abs(chain.eq(trial)[0])) >= np.max(np.abs(c)):
+        if not np.max(np.abs(chain.eq(trial)[0])) < np.max(np.abs(c)):
             break
         x = trial
     return x

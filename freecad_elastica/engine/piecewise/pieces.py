@@ -81,7 +81,25 @@ def points_and_jac(piece, t, mask):
     if not np.all(np.isfinite(jac[:, :, mask])):
         pts, j2 = _central(lambda c: c.points(t).ravel(), piece, params_of(piece), mask)
         return pts.reshape(-1, 2), j2.reshape(len(t), 2, 7)
-    return np.asarray(piece.points(t)).reshape(-1, 2), np.where(mask, jac, 0.0)
+    pts = piece.S * jac[:, :, 3] + np.array([piece.x0, piece.y0])  # see frame_and_jac
+    return pts, np.where(mask, jac, 0.0)
+
+
+def frame_and_jac(piece, t, mask):
+    """Points, velocities and the point Jacobian from one ``jacobian`` call.
+
+    For γ = S·R_φ·ζ(s0 + ℓt) + (x0, y0): ∂γ/∂S = R_φ·ζ, so γ = S·∂γ/∂S + (x0, y0),
+    and ∂γ/∂s0 = S·R_φ·ζ'(s), so dγ/dt = ℓ·∂γ/∂s0.  Elliptic evaluations
+    dominate the cost, and this saves two of every three.
+    """
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    jac = np.asarray(piece.jacobian(t), dtype=float)
+    if not np.all(np.isfinite(jac[:, :, mask])):
+        pts, j2 = points_and_jac(piece, t, mask)
+        return pts, np.asarray(piece.velocity(t), dtype=float).reshape(-1, 2), j2
+    pts = piece.S * jac[:, :, 3] + np.array([piece.x0, piece.y0])
+    vel = piece.ell * jac[:, :, 1]
+    return pts, vel, np.where(mask, jac, 0.0)
 
 
 def length_and_grad(piece):

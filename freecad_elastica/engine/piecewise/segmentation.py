@@ -31,9 +31,15 @@ import numpy as np
 
 from . import blade
 from .geometry import foot_points, polyline_distance
+from .joint_fit import Ends, joint_fit
+from ..initializer import initial_guess
 
 #: fewest working samples on a span (the single fit needs at least four distinct points)
 MIN_SPAN = 5
+#: initial guesses (best first) tried per span after the warm start
+INITIAL_STARTS = 2
+#: Gauss-Newton iterations per span fit in the search (a verdict, not a polish)
+SEARCH_ITER = 20
 
 
 @dataclasses.dataclass
@@ -44,15 +50,29 @@ class Candidate:
     deviation: float
     blade: Dict[str, bool]
     ok: bool
-    result: Any = None
 
 
 class SpanFitter:
-    """Fits spans of the working sample once each (cached) and judges them."""
+    """Fits spans of the working sample once each (cached) and judges them.
 
-    def __init__(self, pts, angles, *, closed, continuity, tolerance, margin, limits, single_fit):
+    A cold single fit (``single_fit``, by default ``engine.continuous_fit.fit`` with its
+    multi-start search) costs seconds; the search makes dozens of fits of
+    overlapping spans.  So a span is first fitted *warm*: the nearest fitted
+    span with the same start (or the piece that ends where it starts, or a
+    span containing it) is re-cut to the new span by arc length (s0 and ℓ
+    moved along the same elastica) and refined by the constrained
+    Gauss-Newton fit of ``joint_fit`` with one piece.  A cold fit is made
+    only when there is nothing to start from, or when the first, shortest
+    span at a breakpoint fails warm.
+    """
+
+    def __init__(self, pts, s, angles, *, closed, continuity, tolerance, margin, limits,
+                 single_fit):
+        """``angles`` = (angle as a piece's end, angle as a piece's start) per sample."""
         self.pts = np.asarray(pts, dtype=float)
-        self.angles = np.asarray(angles, dtype=float)  # input tangent angle at each sample
+        self.s = np.asarray(s, dtype=float)            # arc length of the working sample
+        # one-sided input tangent angles per sample: (ending here, starting here)
+        self.end_angles, self.start_angles = (np.asarray(a, dtype=float) for a in angles)
         self.closed = closed
         # closed input repeats its first point at the end; cycle over the distinct ones
         self.n = len(self.pts) - 1 if closed else len(self.pts)
@@ -62,28 +82,114 @@ class SpanFitter:
         self.limits = limits
         self.single_fit = single_fit
         self.cache = {}
+        self.thorough = set()
         self.fits = 0
+        self.cold_fits = 0
 
     def span_points(self, i, j):
         idx = np.arange(i, j + 1)
         return self.pts[idx % self.n] if self.closed else self.pts[idx]
 
-    def __call__(self, i, j):
+    def arclength(self, i):
+        """Arc length at (possibly wrapped) index ``i``."""
+        if self.closed:
+            return float(self.s[i % self.n] + (i // self.n) * self.s[-1])
+        return float(self.s[i])
+
+    def __call__(self, i, j, thorough=False):
+        """The judged fit of span [i, j]; ``thorough`` tries every start, not the first good one."""
         key = (i % self.n, j - i) if self.closed else (i, j)
-        if key not in self.cache:
-            self.cache[key] = self._fit(i, j)
+        if key not in self.cache or (thorough and key not in self.thorough):
+            self.cache[key] = self._fit(i, j, thorough)
+            if thorough:
+                self.thorough.add(key)
         return self.cache[key]
 
-    def _fit(self, i, j):
+    def _ends(self, i, j):
+        pts = self.span_points(i, j)
+        ang = (float(self.start_angles[i % self.n]), float(self.end_angles[j % self.n]))
+        if self.fix_tangents:
+            return Ends(pts[0].copy(), ang[0], pts[-1].copy(), ang[1]), ang
+        return Ends(pts[0].copy(), None, pts[-1].copy(), None), ang
+
+    def _warm_start(self, i, j):
+        """A start curve for span [i, j] re-cut from a fitted neighbouring span, or None."""
+        best, rank = None, None
+        for c in self.cache.values():
+            if c.elastica is None:
+                continue
+            if c.i == i:
+                r = (0, abs(c.j - j))
+            elif c.j == i:
+                r = (1, 0)
+            elif c.i <= i and c.j >= j:
+                r = (2, c.j - c.i)
+            else:
+                continue
+            if rank is None or r < rank:
+                best, rank = c, r
+        if best is None:
+            return None
+        a0, a1 = self.arclength(best.i), self.arclength(best.j)
+        ta = (self.arclength(i) - a0) / (a1 - a0)
+        tb = (self.arclength(j) - a0) / (a1 - a0)
+        e = best.elastica
+        d = e.to_dict()
+        d["s0"] = float(e.s0 + e.ell * ta)
+        d["ell"] = float(e.ell * (tb - ta))
+        try:
+            return type(e).from_dict(d)
+        except ValueError:
+            return None
+
+    def _starts(self, i, j, pts, thorough=False):
+        """Start curves: the warm re-cut neighbour, then the §3–4 initial guesses."""
+        warm = self._warm_start(i, j)
+        if warm is not None:
+            yield warm
+        try:
+            guess = initial_guess(pts)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+            return
+        seen, limit = 0, 1 if thorough else INITIAL_STARTS
+        for curve in [guess.elastica] + list(getattr(guess, "candidates", []) or []):
+            if curve is None or seen >= limit:
+                continue
+            seen += 1
+            yield curve
+
+    def _fit(self, i, j, thorough=False):
         pts = self.span_points(i, j)
         self.fits += 1
-        try:
-            ends = (self.angles[i % self.n], self.angles[j % self.n])
-            result = self.single_fit(pts, fix_endpoints=True, fix_tangents=self.fix_tangents,
-                                     tangents=ends)
-        except (ValueError, ArithmeticError, np.linalg.LinAlgError):
-            return Candidate(i, j, None, np.inf, {}, False)
-        curve = result.elastica
+        ends, ang = self._ends(i, j)
+        best = None
+        for start in self._starts(i, j, pts, thorough):
+            try:
+                out = joint_fit([start], pts, closed=False, continuity="G0", ends=ends,
+                                limits=blade.BladeLimits(), scale=self.tolerance, rounds=1,
+                                max_iter=SEARCH_ITER, xtol=1e-7)
+                cand = self._judge(i, j, out.pieces[0], pts)
+            except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+                continue
+            if best is None or cand.deviation < best.deviation:
+                best = cand
+            if best.ok and not thorough:
+                return best
+        first_probe = not any(c.i == i and c.ok for c in self.cache.values())
+        if best is None or first_probe:
+            # nothing to start from, or the first span at a breakpoint: the full fitter decides
+            self.cold_fits += 1
+            try:
+                result = self.single_fit(pts, fix_endpoints=True, fix_tangents=self.fix_tangents,
+                                         tangents=ang)
+                cold = self._judge(i, j, result.elastica, pts)
+            except Exception:  # noqa: BLE001 - any failure of the helper fit means "no candidate"
+                cold = Candidate(i, j, None, np.inf, {}, False)
+            if best is None or cold.deviation < best.deviation:
+                best = cold
+        return best
+
+    def _judge(self, i, j, curve, pts):
         _, d_in = foot_points(curve, pts)
         d_out = polyline_distance(curve.points(np.linspace(0.0, 1.0, 2 * len(pts) + 65)), pts)
         dev = float(max(np.max(d_in), np.max(d_out)))
@@ -91,7 +197,7 @@ class SpanFitter:
             return Candidate(i, j, None, np.inf, {}, False)
         checks = blade.check(curve, self.limits)
         ok = dev <= self.margin * self.tolerance and all(checks.values())
-        return Candidate(i, j, curve, dev, checks, ok, result)
+        return Candidate(i, j, curve, dev, checks, ok)
 
 
 def _split_index(s, i, j, n, closed, L):
@@ -188,4 +294,62 @@ def merge(fitter, cands, *, closed):
             if c.ok:
                 cands = cands[1:-1] + [c]
                 changed = True
+    return cands
+
+
+def balance(fitter, cands, *, passes=1):
+    """Move each interior breakpoint to where the curve changes from one elastica to the next.
+
+    Greedy pieces are packed to the left: each ends where the tolerance is
+    used up, past the place where the curve changes from one elastica to
+    the next.  For each join b a coarse scan and an integer ternary search minimize
+    dev(b − w, b) + dev(b, b + w) over b0 ± w/2: two *windows* of w samples
+    on either side, w half the shorter neighbour, so that the cost sees only
+    this join and not the neighbours' other ends.  Joins are taken from the
+    last to the first.  On a chain of exact
+    elastica it is least at the true join.  A move is kept when both whole
+    pieces stay within the full tolerance and the blade limits (the margin
+    may be used up for a while: a piece whose other end is still misplaced
+    gets its share back when that join moves on the next step).
+    """
+    cands = list(cands)
+    for _ in range(passes):
+        moved = False
+        # last join first: greedy pieces overrun to the right, so the last
+        # piece's far end (the curve's end) is right, and each join handled
+        # fixes the far end of the piece before it
+        for k in range(len(cands) - 1, 0, -1):
+            a, b0, c = cands[k - 1].i, cands[k].i, cands[k].j
+            w = min(b0 - a, c - b0) // 2
+            if w < MIN_SPAN + 2:
+                continue
+            lo, hi = b0 - w // 2, b0 + w // 2
+
+            def cost(b, w=w):
+                return (fitter(b - w, b, thorough=True).deviation
+                        + fitter(b, b + w, thorough=True).deviation)
+
+            # a coarse scan first (fits straddling a join have local minima,
+            # so the cost is not unimodal far from the join), then refine
+            step = max(1, (hi - lo) // 8)
+            grid = list(range(lo, hi + 1, step))
+            centre = min(grid, key=cost)
+            lo, hi = max(lo, centre - step), min(hi, centre + step)
+            while hi - lo > 2:
+                m1 = lo + (hi - lo) // 3
+                m2 = hi - (hi - lo) // 3
+                if cost(m1) <= cost(m2):
+                    hi = m2
+                else:
+                    lo = m1
+            best = min(range(lo, hi + 1), key=cost)
+            if best == b0 or not cost(best) < cost(b0):
+                continue
+            left, right = fitter(a, best, thorough=True), fitter(best, c, thorough=True)
+            within = max(left.deviation, right.deviation) <= fitter.tolerance
+            if within and all(left.blade.values()) and all(right.blade.values()):
+                cands[k - 1], cands[k] = left, right
+                moved = True
+        if not moved:
+            break
     return cands

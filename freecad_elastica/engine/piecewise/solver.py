@@ -39,6 +39,14 @@ def minimize(fun, x0, *, eq=None, n_eq=0, ineq=None, n_ineq=0, lower=None, upper
 
     def violation(x):
         v = 0.0
+        try:
+            v = _violation(x)
+        except (ValueError, ArithmeticError):
+            v = np.inf
+        return v
+
+    def _violation(x):
+        v = 0.0
         if n_eq:
             v = max(v, float(np.max(np.abs(eq(x)[0]))))
         if n_ineq:
@@ -47,7 +55,10 @@ def minimize(fun, x0, *, eq=None, n_eq=0, ineq=None, n_ineq=0, lower=None, upper
 
     def objective(x, grad):
         best["evals"] += 1
-        f, g = fun(x)
+        try:
+            f, g = fun(x)
+        except (ValueError, ArithmeticError):  # parameters outside the model
+            f, g = np.inf, np.zeros(n)
         if not np.isfinite(f) or not np.all(np.isfinite(g)):
             f, g = 1e300, np.zeros(n)
         if grad.size > 0:
@@ -60,7 +71,10 @@ def minimize(fun, x0, *, eq=None, n_eq=0, ineq=None, n_ineq=0, lower=None, upper
 
     def wrap(func):
         def constraint(result, x, grad):
-            c, jac = func(x)
+            try:
+                c, jac = func(x)
+            except (ValueError, ArithmeticError):
+                c, jac = np.full(len(result), np.nan), np.zeros((len(result), n))
             bad = ~np.isfinite(c)
             result[:] = np.where(bad, 1e10, c)
             if grad.size > 0:
@@ -84,7 +98,10 @@ def minimize(fun, x0, *, eq=None, n_eq=0, ineq=None, n_ineq=0, lower=None, upper
         x, converged, message = best["x"], True, "roundoff-limited: kept the best feasible point"
     except (RuntimeError, ValueError) as exc:
         x, converged, message = best["x"], False, "SLSQP stopped (%s)" % exc
-    f = float(fun(x)[0])
+    try:
+        f = float(fun(x)[0])
+    except (ValueError, ArithmeticError):
+        f = np.inf
     viol = violation(x)
     if (viol > feas_tol or not f <= best["f"]) and np.isfinite(best["f"]):
         x, f, viol = best["x"], best["f"], best["viol"]
@@ -117,12 +134,17 @@ def gauss_newton(residuals, x0, *, eq=None, lower=None, max_iter=60, xtol=1e-13)
     mu, rho, evaluations = 1e-3, 1.0, 0
 
     def merit(xv):
-        r, J = residuals(xv)
-        c, C = eq(xv) if eq is not None else (np.zeros(0), np.zeros((0, n)))
+        try:
+            r, J = residuals(xv)
+            c, C = eq(xv) if eq is not None else (np.zeros(0), np.zeros((0, n)))
+        except (ValueError, ArithmeticError):  # parameters outside the model (ℓ = 0, ...)
+            return np.inf, None, None, None, None
         return 0.5 * float(r @ r) + rho * float(np.sum(np.abs(c))), r, J, c, C
 
     m_x, r, J, c, C = merit(x)
     evaluations += 1
+    if not (np.isfinite(m_x) and np.all(np.isfinite(J)) and np.all(np.isfinite(C))):
+        return x, evaluations, False, "stopped: the start gives non-finite residuals"
     message, converged = "iteration limit (%d) reached" % max_iter, False
     for _ in range(max_iter):
         A = J.T @ J
@@ -134,7 +156,10 @@ def gauss_newton(residuals, x0, *, eq=None, lower=None, max_iter=60, xtol=1e-13)
             K[:n, :n] = A + mu * D
             K[:n, n:] = C.T
             K[n:, :n] = C
-            sol = np.linalg.lstsq(K, -np.concatenate([g, c]), rcond=None)[0]
+            try:
+                sol = np.linalg.lstsq(K, -np.concatenate([g, c]), rcond=None)[0]
+            except np.linalg.LinAlgError:
+                return x, evaluations, False, "stopped: singular Gauss-Newton system"
             dx, lam = sol[:n], sol[n:]
             if k:
                 rho = max(rho, 2.0 * float(np.max(np.abs(lam))))
@@ -144,7 +169,8 @@ def gauss_newton(residuals, x0, *, eq=None, lower=None, max_iter=60, xtol=1e-13)
                 trial = np.maximum(trial, lower)
             m_t, r_t, J_t, c_t, C_t = merit(trial)
             evaluations += 1
-            if np.isfinite(m_t) and m_t <= m_x:
+            if (np.isfinite(m_t) and m_t <= m_x and np.all(np.isfinite(J_t))
+                    and np.all(np.isfinite(C_t))):
                 break
             mu *= 4.0
             if mu > 1e12:  # no descent left at this point: a (local) minimum
@@ -153,7 +179,7 @@ def gauss_newton(residuals, x0, *, eq=None, lower=None, max_iter=60, xtol=1e-13)
         gain = m_x - m_t
         x, m_x, r, J, c, C = trial, m_t, r_t, J_t, c_t, C_t
         mu = max(mu / 3.0, 1e-12)
-        if step < xtol or gain <= 1e-15 * max(m_x, 1e-300):
+        if step < xtol or gain <= xtol * max(m_x, 1e-300):
             message, converged = "converged (step %.1e)" % step, True
             break
     return x, evaluations, converged, message

@@ -1,0 +1,151 @@
+"""Piecewise fit (issue 5): known chain recovered, tolerance met, joins continuous, closed curves.
+
+Every check here is computed from the fitted curves' own evaluation
+(``Elastica.points``/``tangent_angle``/``curvature``) and from the input
+samples, by dense sampling and brute-force nearest points, never from the
+distances or residuals the piecewise code reports.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from freecad_elastica.engine.examples_piecewise import (
+    chain_points, closed_points, fig10_points, three_elastica_chain)
+from freecad_elastica.engine.piecewise import fit_piecewise
+
+DENSE = 4000
+
+
+def dense_polyline(curves, n=DENSE):
+    return np.concatenate([np.asarray(c.points(np.linspace(0.0, 1.0, n))) for c in curves])
+
+
+def point_to_polyline(query, poly):
+    """Exact distance of each query point to the polyline, by brute force over segments."""
+    a, b = poly[:-1], poly[1:]
+    e = b - a
+    ee = np.einsum("ij,ij->i", e, e)
+    out = np.empty(len(query))
+    for k, q in enumerate(query):
+        u = np.clip(np.einsum("ij,ij->i", q - a, e) / np.maximum(ee, 1e-300), 0.0, 1.0)
+        out[k] = np.min(np.hypot(*(a + u[:, None] * e - q).T))
+    return out
+
+
+def length_of(pts):
+    return float(np.hypot(*np.diff(pts, axis=0).T).sum())
+
+
+def assert_joins(curves, closed, L, g2=False):
+    m = len(curves)
+    for i in range(m if closed else m - 1):
+        a, b = curves[i], curves[(i + 1) % m]
+        pa = np.asarray(a.points(np.array([1.0])))[0]
+        pb = np.asarray(b.points(np.array([0.0])))[0]
+        assert np.hypot(*(pa - pb)) <= 1e-9 * L, "point gap at join %d" % i
+        d = float(a.tangent_angle(1.0)) - float(b.tangent_angle(0.0))
+        assert abs(math.remainder(d, 2 * math.pi)) <= 1e-9, "tangent jump at join %d" % i
+        if g2:
+            ka, kb = float(a.curvature(1.0)), float(b.curvature(0.0))
+            assert abs(ka - kb) * L <= 1e-9 * max(1.0, abs(ka) * L), "curvature jump at %d" % i
+
+
+def assert_within(curves, pts, tol):
+    """Two-sided: input points to the chain and chain samples to the input polyline."""
+    poly = dense_polyline(curves)
+    sub = pts[:: max(1, len(pts) // 400)]
+    sag = 1e-6 * tol
+    assert np.max(point_to_polyline(sub, poly)) <= tol * (1 + 1e-6) + sag
+    back = poly[:: max(1, len(poly) // 600)]
+    assert np.max(point_to_polyline(back, pts)) <= tol * (1 + 1e-6) + sag
+
+
+@pytest.fixture(scope="module")
+def known_chain_fit():
+    chain = three_elastica_chain()
+    pts = chain_points(chain, 150)
+    L = length_of(pts)
+    return chain, pts, L, fit_piecewise(pts, 1e-3 * L, continuity="G1")
+
+
+def test_known_g1_chain_gives_exactly_three_pieces(known_chain_fit):
+    chain, pts, L, res = known_chain_fit
+    assert len(res.segments) == 3
+    assert res.converged, res.message
+
+
+def test_known_g1_chain_recovered_to_1e_6_L(known_chain_fit):
+    chain, pts, L, res = known_chain_fit
+    fitted = [seg.elastica for seg in res.segments]
+    truth = dense_polyline(chain, 3000)
+    got = dense_polyline(fitted, 3000)
+    # every point of the true chain is near the fitted chain and back
+    assert np.max(point_to_polyline(truth[::25], got)) <= 1e-6 * L
+    assert np.max(point_to_polyline(got[::25], truth)) <= 1e-6 * L
+    # the joins found are the true ones
+    for i in range(2):
+        true_join = np.asarray(chain[i].points(np.array([1.0])))[0]
+        found = np.asarray(fitted[i].points(np.array([1.0])))[0]
+        assert np.hypot(*(true_join - found)) <= 1e-6 * L
+
+
+@pytest.mark.parametrize("tol", [3.0, 0.5])
+def test_fig10_sweep_tolerance_joins_and_count(tol):
+    pts = fig10_points(400)
+    L = length_of(pts)
+    res = fit_piecewise(pts, tol, continuity="G1")
+    curves = [seg.elastica for seg in res.segments]
+    assert res.converged, res.message
+    assert_within(curves, pts, tol)
+    assert_joins(curves, False, L)
+    assert res.bisection_segments is not None
+    assert len(curves) <= res.bisection_segments
+    # held ends: the input's first and last points
+    assert np.hypot(*(np.asarray(curves[0].points(np.array([0.0])))[0] - pts[0])) <= 1e-9 * L
+    assert np.hypot(*(np.asarray(curves[-1].points(np.array([1.0])))[0] - pts[-1])) <= 1e-9 * L
+
+
+def test_fig10_g2_curvature_continuous():
+    pts = fig10_points(400)
+    L = length_of(pts)
+    res = fit_piecewise(pts, 1.0, continuity="G2")
+    curves = [seg.elastica for seg in res.segments]
+    assert res.converged, res.message
+    assert_within(curves, pts, 1.0)
+    assert_joins(curves, False, L, g2=True)
+
+
+def test_fig10_g0_points_shared():
+    pts = fig10_points(300)
+    L = length_of(pts)
+    res = fit_piecewise(pts, 1.0, continuity="G0")
+    curves = [seg.elastica for seg in res.segments]
+    assert res.converged, res.message
+    assert_within(curves, pts, 1.0)
+    for a, b in zip(curves, curves[1:]):
+        gap = np.asarray(a.points(np.array([1.0])))[0] - np.asarray(b.points(np.array([0.0])))[0]
+        assert np.hypot(*gap) <= 1e-9 * L
+
+
+@pytest.mark.parametrize("continuity", ["G1", "G2"])
+def test_closed_curve_last_join_as_smooth(continuity):
+    pts = closed_points(400)
+    L = length_of(pts)
+    res = fit_piecewise(pts, 0.5, continuity=continuity)
+    curves = [seg.elastica for seg in res.segments]
+    assert res.closed
+    assert res.converged, res.message
+    assert len(curves) >= 2
+    assert_within(curves, pts, 0.5)
+    assert_joins(curves, True, L, g2=continuity == "G2")
+    assert len(curves) <= res.bisection_segments
+
+
+def test_free_ends_still_within_tolerance():
+    pts = fig10_points(300)
+    res = fit_piecewise(pts, 1.0, hold_ends=False)
+    curves = [seg.elastica for seg in res.segments]
+    assert res.converged, res.message
+    assert_within(curves, pts, 1.0)
