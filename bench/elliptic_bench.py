@@ -2,7 +2,7 @@
 
 Run:  /usr/bin/python3 bench/elliptic_bench.py [n_points]
 
-Prints, for several moduli k, the median time in microseconds of one call on
+Prints, for several moduli k, the median CPU time in microseconds of one call on
 n points (default 1000) of s in [-4, 4]:
   ellipj     scipy.special.ellipj(s, k²) (baseline; k <= 1 only, and known to
              be inaccurate near m = 1 — see NOTES.md)
@@ -16,6 +16,7 @@ and the ratio partials / ellipj.
 import os
 import statistics
 import sys
+import time
 import timeit
 
 import numpy as np
@@ -28,7 +29,8 @@ from freecad_elastica.engine.elastica import Elastica, basic_zeta, basic_zeta_pa
 
 
 def median_us(func, number=200, repeat=7):
-    times = timeit.repeat(func, number=number, repeat=repeat)
+    # CPU time of this process: less sensitive than wall time to other jobs
+    times = timeit.repeat(func, number=number, repeat=repeat, timer=time.process_time)
     return 1e6 * statistics.median(times) / number
 
 

@@ -214,7 +214,12 @@ def evaluate(u, k, want_dk=False):
     branches = [(ku_arr <= 1.0, _below_one),
                 ((ku_arr > 1.0) & (ku_arr <= BAND_HI), _just_above_one),
                 (ku_arr > BAND_HI, _far_above_one)]
-    if ku_arr.ndim == 0:
+    if ku_arr.ndim == 0 and ku == 0.0:
+        # k = 0 exactly: sin, cos, 1, u; every k-derivative vanishes there
+        zero = np.zeros(uu.shape) if want_dk else None
+        parts = [np.sin(uu), np.cos(uu), np.ones(uu.shape), uu.copy(),
+                 np.rint(uu / math.pi), zero, zero, zero, zero]
+    elif ku_arr.ndim == 0:
         func = next(f for m, f in branches if m)
         parts = func(uu, float(ku_arr), want_dk)
     else:
@@ -265,7 +270,7 @@ def quarter_period(k):
     kp = np.where(above, np.sqrt(np.maximum(k - 1.0, 0.0) * (k + 1.0)) / np.maximum(k, 1.0),
                   np.sqrt(np.maximum((1.0 - safe) * (1.0 + safe), 0.0)))
     big_k = complete(safe, kp)[0]
-    out = np.where(k < 1.0, big_k, np.where(k > 1.0, big_k / (2.0 * k), np.inf))
+    out = np.where(k < 1.0, big_k, np.where(above, big_k / (2.0 * np.maximum(k, 1.0)), np.inf))
     return out[()] if out.ndim == 0 else out
 
 

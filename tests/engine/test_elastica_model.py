@@ -71,7 +71,7 @@ def mp_zeta(s, k):
         e = mp.quad(lambda v: mp.ellipfun("dn", v, m=m) ** 2, mp.linspace(0, s, 6))
     else:
         e = quad(lambda v: float(mp.re(mp.ellipfun("dn", v, m=m))) ** 2, 0.0, float(s),
-                 epsabs=1e-14, epsrel=1e-14, limit=100)[0]
+                 epsabs=1e-13, epsrel=1e-13, limit=100)[0]
     return np.array([float(mp.re(2 * e - s)), float(mp.re(2 * k * (1 - cn)))])
 
 

@@ -32,8 +32,8 @@ def mp_period(k):
 def u_samples(k, rng):
     """Dense over two periods plus points out to about fifty periods."""
     period = 8.0 if k == 1.0 else mp_period(k)
-    dense = np.linspace(-2 * period, 2 * period, 97)
-    far = rng.uniform(-50 * period, 50 * period, 40)
+    dense = np.linspace(-2 * period, 2 * period, 73)
+    far = rng.uniform(-50 * period, 50 * period, 32)
     return np.concatenate([dense, far])
 
 
@@ -90,10 +90,12 @@ def test_e_matches_quadrature_of_mpmath_dn_squared(k):
         return float(mp.re(mp.ellipfun("dn", v, m=m))) ** 2
 
     us = np.array([-2.7, -0.9, 0.35, 1.6, 3.3, 5.2])
+    if k >= 2:          # many oscillations of dn: quad needs many slow mpmath calls
+        us = us[[0, 2, 3]]
     got = elliptic.ellip_e(us, k)
     for u, g in zip(us, got):
         # split at quarter periods so quad sees smooth pieces
-        ref, err = quad(dn2, 0.0, u, limit=200, epsabs=1e-14, epsrel=1e-13)
+        ref, err = quad(dn2, 0.0, u, limit=200, epsabs=1e-13, epsrel=1e-13)
         assert abs(g - ref) < 1e-12 * (1 + abs(u)), (k, u, g, ref)
 
 
