@@ -11,6 +11,10 @@ n points (default 1000) of s in [-4, 4]:
   partials   elastica.basic_zeta_partials(s, k)  (ζ, ∂ζ/∂s, ∂ζ/∂k)
   jacobian   Elastica(...).jacobian(t), the (n, 2, 7) array
 and the ratio partials / ellipj.
+
+With ``--accuracy`` it prints instead the largest errors near k = 1 against
+mpmath (25 digits): sn, cn, dn, E on 200 arguments out to 50 periods, and
+∂ζ/∂k (relative to max(1, |∂ζ/∂k|)) at 6 arguments in [-5, 5].
 """
 
 import os
@@ -34,7 +38,45 @@ def median_us(func, number=200, repeat=7):
     return 1e6 * statistics.median(times) / number
 
 
+def accuracy():
+    import mpmath as mp
+    mp.mp.dps = 25
+    print("max |error|: sn, cn, dn for |u| <= 4K; 'far' = worst of the three out to 50")
+    print("periods (|u| up to ~3000, where one ulp of u is 4.5e-13); E for |u| < 8")
+    print("%-16s %9s %9s %9s %9s %9s %11s" % ("k", "sn", "cn", "dn", "far", "E", "dzeta/dk"))
+    for k in (1 - 1e-6, 1 - 1e-8, 1 - 1e-10, 1 - 1e-12, 1.0, 1 + 1e-12, 1 + 1e-10,
+              1 + 1e-8, 1 + 1e-6):
+        m = mp.mpf(k) ** 2
+        period = 30.0 if k == 1.0 else float(elliptic.quarter_period(k)) * 4
+        u = np.concatenate([np.linspace(-period, period, 150),
+                            np.random.default_rng(1).uniform(-50 * period, 50 * period, 50)])
+        ev = elliptic.evaluate(u, k)
+        errs, far = [], 0.0
+        for name, got in (("sn", ev.sn), ("cn", ev.cn), ("dn", ev.dn)):
+            ref = np.array([float(mp.re(mp.ellipfun(name, x, m=m))) for x in u])
+            errs.append(np.max(np.abs(got - ref)[:150]))
+            far = max(far, np.max(np.abs(got - ref)[150:]))
+        errs.append(far)
+        ue = u[np.abs(u) < 8][::6]
+        ref_e = np.array([float(mp.re(mp.quad(lambda v: mp.ellipfun("dn", v, m=m) ** 2,
+                                              mp.linspace(0, x, 4)))) for x in ue])
+        errs.append(np.max(np.abs(elliptic.ellip_e(ue, k) - ref_e)))
+        s = np.linspace(-5, 5, 6)
+        zk = basic_zeta_partials(s, k)[2]
+
+        def zeta_y(kk, x):
+            return 2 * kk * (1 - mp.ellipfun("cn", x, m=kk * kk))
+
+        ref_y = np.array([float(mp.re(mp.diff(lambda kk: zeta_y(kk, mp.mpf(x)), mp.mpf(k))))
+                          for x in s])
+        errs.append(np.max(np.abs(zk[:, 1] - ref_y) / np.maximum(1, np.abs(ref_y))))
+        print("%-16.13g %9.1e %9.1e %9.1e %9.1e %9.1e %11.1e" % ((k,) + tuple(errs)))
+
+
 def main():
+    if "--accuracy" in sys.argv:
+        accuracy()
+        return
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 1000
     s = np.linspace(-4.0, 4.0, n)
     t = np.linspace(0.0, 1.0, n)

@@ -95,10 +95,12 @@ def _near_one(y, p, dp, dlog, want_dk):
     """
     t = np.tanh(y)
     z = np.exp(-np.abs(y))
-    h = 2.0 * z / (1.0 + z * z)              # sech without overflow
+    # sech without overflow; kept above 1e-200 so that c/d stays 1 where it
+    # would underflow (only at k = 1 itself, which has no period reduction)
+    h = np.maximum(2.0 * z / (1.0 + z * z), 1e-200)
     q = 0.25 * p * p
     # (A -/+ y)·tanh·sech = tanh²/sech -/+ y tanh sech; tiny where sech underflows
-    big = t * t / np.maximum(h, 1e-300)
+    big = t * t / h
     yth = y * t * h
     s = t + q * (t - y * h * h)
     c = h - q * (big - yth)

@@ -228,6 +228,10 @@ def test_smooth_across_k_equal_one():
     assert np.allclose(at_one.sn, np.tanh(u), atol=4e-16, rtol=0)
     assert np.allclose(at_one.cn, 1 / np.cosh(u), atol=4e-16, rtol=0)
     assert np.allclose(at_one.e, np.tanh(u), atol=1e-15, rtol=0)
+    # far out (sech underflows) the values stay finite: sn -> ±1, cn, dn -> 0
+    far = elliptic.evaluate(np.array([-2000.0, 800.0, 5000.0]), 1.0, True)
+    assert np.array_equal(far.sn, [-1.0, 1.0, 1.0]) and np.all(np.abs(far.cn) < 1e-150)
+    assert all(np.all(np.isfinite(f)) for f in far if f is not None)
     for delta in (1e-12, 1e-8, 1e-6):
         for sign in (-1, 1):
             ev = elliptic.evaluate(u, 1 + sign * delta, True)
