@@ -24,12 +24,14 @@ Method (no SciPy elliptic routine is used; see NOTES.md for their defects)
    1/√2 <= k <= √2, the latter analytic in k across k = 1 (both in
    :mod:`.elliptic_landen`).  For k > √2 Appendix A maps to 1/k < 1/√2.
 
-Accuracy (tests/engine/test_elliptic.py against mpmath at 30 digits, |u| up
-to 50 periods): a few 1e-15 absolute for k <= √2 on the reduced range, growing
-like the period count times the rounding of K.  For large k the E formula of
-Appendix A cancels: its two terms are about k²u while E is about u, so E (and
-ζ_x) lose about log10(2k²) digits — about 3.7 digits at k = 50, measured
-relative error near 5e-13 there.
+Accuracy (tests/engine/test_elliptic.py and ``bench/elliptic_bench.py
+--accuracy``, against mpmath at 25 digits): within one period a few 1e-15
+absolute for every k tried, including k = 1 ± 1e-12 and 1 ± 1e-8; out to 50
+periods the error grows to a few 1e-13, the rounding of u itself (one ulp of
+u = 3000 is 4.5e-13).  ∂ζ/∂k near k = 1: about 1e-15 relative.  For large k
+the E formula of Appendix A cancels: its two terms are about k²u while E is
+about u, so E (and ζ_x) lose about log10(2k²) digits — measured relative
+errors 2e-14 at k = 5, 3e-13 at k = 20, 1.5e-12 at k = 50.
 
 The amplitude for k > 1 follows the contract's convention
 am(u, k) := am(ku, 1/k), the continuous angle φ with k·sn(u,k) = sin φ and
