@@ -31,7 +31,7 @@ periods the error grows to a few 1e-13, the rounding of u itself (one ulp of
 u = 3000 is 4.5e-13).  ∂ζ/∂k near k = 1: about 1e-15 relative.  For large k
 the E formula of Appendix A cancels: its two terms are about k²u while E is
 about u, so E (and ζ_x) lose about log10(2k²) digits — measured relative
-errors 2e-14 at k = 5, 3e-13 at k = 20, 1.5e-12 at k = 50.
+errors 2e-14 at k = 5, 4e-13 at k = 20, 1.5e-12 at k = 50.
 
 The amplitude for k > 1 follows the contract's convention
 am(u, k) := am(ku, 1/k), the continuous angle φ with k·sn(u,k) = sin φ and

@@ -144,7 +144,8 @@ def descend(x, k, want_dk=False):
         sn = (1.0 + q) * s * w
         cn = cd * w
         dn = 2.0 * w - 1.0
-        e = (2.0 * e - (1.0 - q * q) * sc_q * x + 2.0 * q * s * cn) / (1.0 + q)
+        i_plus = 1.0 / (1.0 + q)
+        e = (2.0 * i_plus) * e - ((1.0 - q) * sc_q) * x + (2.0 * q * i_plus) * (s * cn)
         if want_dk:
             dw = -w * w * (dq * s2 + 2.0 * q * s * ds)
             dsn = dq * s * w + (1.0 + q) * (ds * w + s * dw)
@@ -176,18 +177,20 @@ def ascend(x, k, want_dk=False):
         p, dp = p * p / (1.0 + m) ** 2, dp * 2.0 * p / ((1.0 + m) ** 2 * m)
     s, c, d, e, ds, dc, dd = _near_one(scale * x, p, dp, dlog, want_dk)
     for q, dq, sc_q in reversed(levels):
-        r = s * c / d
-        g = q / d
+        inv_d = 1.0 / d                      # one division per level
+        i_plus, i_minus = 1.0 / (1.0 + q), 1.0 / (1.0 - q)
+        r = s * c * inv_d
+        g = q * inv_d
         sn = (1.0 + q) * r
-        cn = (d - g) / (1.0 - q)
-        dn = (d + g) / (1.0 + q)
-        e = (2.0 * e + 2.0 * q * sc_q * x - (1.0 - q) * (1.0 + q) * r) / (1.0 + q)
+        cn = (d - g) * i_minus
+        dn = (d + g) * i_plus
+        e = (2.0 * i_plus) * e + (2.0 * q * sc_q * i_plus) * x - (1.0 - q) * r
         if want_dk:
-            dr = (ds * c + s * dc - r * dd) / d
-            dg = (dq - g * dd) / d
+            dr = (ds * c + s * dc - r * dd) * inv_d
+            dg = (dq - g * dd) * inv_d
             ds = dq * r + (1.0 + q) * dr
-            dc = (dd - dg + cn * dq) / (1.0 - q)
-            dd = (dd + dg - dn * dq) / (1.0 + q)
+            dc = (dd - dg + dq * cn) * i_minus
+            dd = (dd + dg - dq * dn) * i_plus
         s, c, d = sn, cn, dn
     return s, c, d, e, ds, dc, dd
 

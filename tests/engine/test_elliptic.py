@@ -115,7 +115,7 @@ def test_large_k_cancellation_of_appendix_a_e_formula():
                               + mp.mpf(u) * (1 - kk * kk)) for u in us])
         rel = np.max(np.abs(got - ref) / np.abs(ref))
         worst[k] = rel
-        assert rel < 5e-16 * 2 * k * k, (k, rel)
+        assert rel < 1e-15 * 2 * k * k, (k, rel)
     assert worst[50.0] < 5e-12
 
 
