@@ -21,7 +21,9 @@ import Part
 from . import edges_in, fitting
 from .errors import FitInputError
 
-__all__ = ["fit_edge", "fit_sketch", "make_fit", "FitInputError"]
+__all__ = ["fit_edge", "fit_sketch", "make_fit", "FitInputError",
+           "fit_sketch_piecewise", "make_piecewise_fit", "export_segment_table",
+           "design_between_edges", "make_design"]
 
 
 #: document name -> depth of open document_change blocks
@@ -183,3 +185,9 @@ def add_fit_feature(source, subnames, fit, name="ElasticaFit"):
         if obj.Kind == "failed":
             raise FitInputError(obj.Status)
     return obj
+
+
+# the piecewise fit and Elastica Between Ends live in modules of their own
+from .piecewise_api import (fit_sketch_piecewise, make_piecewise_fit,  # noqa: E402,F401
+                            export_segment_table)
+from .design_api import design_between_edges, make_design  # noqa: E402,F401
