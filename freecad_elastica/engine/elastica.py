@@ -217,8 +217,9 @@ class Elastica:
         return t, self.s0 + self.ell * t
 
     def _rotate(self, v):
+        """Rows of v rotated by φ (one small matrix product)."""
         c, s = math.cos(self.phi), math.sin(self.phi)
-        return _stack(c * v[:, 0] - s * v[:, 1], s * v[:, 0] + c * v[:, 1])
+        return v @ np.array([[c, s], [-s, c]])
 
     def points(self, t):
         """γ(t) as (n, 2); an int t means that many uniform samples of [0, 1]."""
@@ -254,17 +255,16 @@ class Elastica:
         """∂γ/∂(k, s0, ell, S, phi, x0, y0), analytic, shape (n, 2, 7)."""
         t, s = self._s(t)
         zeta, zeta_s, zeta_k = self._zeta_partials(s)
-        jac = np.zeros((t.size, 2, 7))
+        jac = np.empty((t.size, 2, 7))
         rz = self._rotate(zeta)
         rzs = self._rotate(zeta_s)
-        jac[:, :, 0] = self.S * self._rotate(zeta_k)
+        jac[:, :, 0] = self._rotate(self.S * zeta_k)
         jac[:, :, 1] = self.S * rzs
         jac[:, :, 2] = (self.S * t)[:, None] * rzs
         jac[:, :, 3] = rz
-        jac[:, 0, 4] = -self.S * rz[:, 1]
+        jac[:, 0, 4] = -self.S * rz[:, 1]          # ∂R_φ/∂φ = R_φ rotated by 90°
         jac[:, 1, 4] = self.S * rz[:, 0]
-        jac[:, 0, 5] = 1.0
-        jac[:, 1, 6] = 1.0
+        jac[:, :, 5:] = np.eye(2)
         return jac
 
     def curvature_jacobian(self, t):
