@@ -105,7 +105,8 @@ def segment_table(source):
     table = getattr(result, "table", None)
     if table is not None:
         return table
-    text = getattr(source, "SegmentTable", "")
+    # a fit rebuilt from a saved feature, or the feature itself: the stored JSON
+    text = getattr(source, "table_json", None) or getattr(source, "SegmentTable", "")
     if not text:
         raise FitInputError("%s has no segment table: recompute it first"
                             % getattr(source, "Label", source))

@@ -73,15 +73,65 @@ class ToggleComb:
                           % (obj.Document.Name, obj.Name, show))
 
 
+class FitPiecewiseElastica:
+    """Open the piecewise task panel for the selected sketch or edges (open or closed)."""
+
+    def GetResources(self):
+        return {"Pixmap": resources.icon("FitPiecewiseElastica"),
+                "MenuText": "Fit Piecewise Elastica",
+                "ToolTip": ("Fit a chain of elastica pieces, joined G0/G1/G2, within a tolerance "
+                            "of the selected sketch or planar edges; open chains and closed loops. "
+                            "Writes one B-spline per piece with join constraints, and a segment "
+                            "table for fabrication.\nSelect one sketch, or edges of one sketch "
+                            "or planar shape.")}
+
+    def IsActive(self):
+        return App.ActiveDocument is not None and selection.usable()
+
+    def Activated(self):
+        from . import piecewise_panel
+        found = selection.items()
+        if not selection.usable(found):
+            App.Console.PrintWarning("Fit Piecewise Elastica: select one sketch, or edges of one "
+                                     "sketch or planar shape\n")
+            return
+        obj, subs = found[0]
+        Gui.Control.showDialog(piecewise_panel.PiecewiseTaskPanel(obj, subs))
+
+
+class ElasticaBetweenEnds:
+    """Open the design task panel between two picked edges or vertices."""
+
+    def GetResources(self):
+        return {"Pixmap": resources.icon("ElasticaBetweenEnds"),
+                "MenuText": "Elastica Between Ends",
+                "ToolTip": ("Design the elastica between two ends, continuing two edges "
+                            "tangentially (or from two vertices with given directions).\n"
+                            "Select two edges, or two vertices, of sketches or planar shapes.")}
+
+    def IsActive(self):
+        return App.ActiveDocument is not None and selection.end_picks() is not None
+
+    def Activated(self):
+        from . import design_panel
+        picks = selection.end_picks()
+        if picks is None:
+            App.Console.PrintWarning("Elastica Between Ends: select two edges or two vertices\n")
+            return
+        Gui.Control.showDialog(design_panel.DesignTaskPanel(*picks))
+
+
 #: command name -> class, registered once by :func:`register`
 COMMANDS = {
     "Elastica_FitElastica": FitElastica,
     "Elastica_FitDiscreteElastica": FitDiscreteElastica,
     "Elastica_ToggleComb": ToggleComb,
+    "Elastica_FitPiecewise": FitPiecewiseElastica,
+    "Elastica_BetweenEnds": ElasticaBetweenEnds,
 }
 FIT_COMMANDS = ["Elastica_FitElastica", "Elastica_FitDiscreteElastica"]
-PIECEWISE_COMMANDS = []   # Elastica_FitPiecewise
-DESIGN_COMMANDS = []      # Elastica_BetweenEnds
+PIECEWISE_COMMANDS = ["Elastica_FitPiecewise"]
+DESIGN_COMMANDS = ["Elastica_BetweenEnds"]
 DISPLAY_COMMANDS = ["Elastica_ToggleComb"]
 
 TOOLBARS = [("Elastica fit", FIT_COMMANDS + PIECEWISE_COMMANDS),

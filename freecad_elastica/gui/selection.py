@@ -32,3 +32,15 @@ def fit_objects(found=None):
     found = items() if found is None else found
     return [obj for obj, _ in found
             if getattr(getattr(obj, "Proxy", None), "__class__", None).__name__ == "ElasticaFit"]
+
+
+def end_picks(found=None):
+    """Two ((object, "EdgeN" | "VertexN")) picks for Elastica Between Ends, or None."""
+    found = items() if found is None else found
+    picks = [(obj, sub) for obj, subs in found for sub in subs]
+    if len(picks) != 2 or len(picks) != sum(len(subs) for _, subs in found):
+        return None
+    for obj, sub in picks:
+        if not (sub.startswith("Edge") or sub.startswith("Vertex")) or not edges_in.has_edges(obj):
+            return None
+    return picks

@@ -1,0 +1,207 @@
+"""GUI test of Fit Piecewise Elastica and Elastica Between Ends (run by run.sh).
+
+Runs both commands from a selection, presses the panels' buttons (Fit,
+Export, OK), checks the objects and their geometry (joins on the written
+B-splines, ends and end directions of the designed curve), then saves
+screenshots.  Writes result_piecewise_design.json and exits with 0 only
+when every check passed.
+"""
+
+import json
+import math
+import os
+import sys
+import tempfile
+import traceback
+
+import FreeCAD as App
+import FreeCADGui as Gui
+
+ROOT = os.environ["ELASTICA_ROOT"]
+OUT = os.environ.get("ELASTICA_TEST_OUTPUT") or os.path.join(ROOT, "test-output", "gui")
+sys.path.insert(0, ROOT)
+checks = []
+
+
+def check(name, ok, detail=""):
+    checks.append({"check": name, "ok": bool(ok), "detail": str(detail)})
+    App.Console.PrintMessage("GUI-TEST %s %s %s\n" % ("PASS" if ok else "FAIL", name, detail))
+
+
+def settle(n=5):
+    for _ in range(n):
+        Gui.updateGui()
+
+
+def panel(name):
+    from PySide import QtGui
+    mw = Gui.getMainWindow()
+    forms = [w for w in mw.findChildren(QtGui.QWidget, name) if w.isVisible()]
+    boxes = [b for b in mw.findChildren(QtGui.QDialogButtonBox) if b.isVisible()
+             and b.button(QtGui.QDialogButtonBox.Ok) is not None]
+    return (forms[0] if forms else None), (boxes[0] if boxes else None)
+
+
+def press(box, which):
+    from PySide import QtGui
+    box.button(getattr(QtGui.QDialogButtonBox, which)).click()
+    settle()
+
+
+def select(*picks):
+    Gui.Selection.clearSelection()
+    for obj, *sub in picks:
+        Gui.Selection.addSelection(obj, *sub)
+    settle()
+
+
+def angle(v):
+    return math.atan2(v.y, v.x)
+
+
+def piecewise(doc):
+    from PySide import QtGui
+    from tests.freecad import support, test_piecewise
+    sk = test_piecewise.s_arcs_sketch(doc)
+    box = doc.addObject("Part::Box", "Box")
+    doc.recompute()
+    before = support.sketch_state(sk)
+    cmd = Gui.Command.get("Elastica_FitPiecewise")
+    select()
+    check("piecewise: inactive without selection", not cmd.isActive())
+    select((box,))
+    check("piecewise: inactive for a solid", not cmd.isActive())
+    select((sk,))
+    check("piecewise: active for a sketch", cmd.isActive())
+    names, undo = set(o.Name for o in doc.Objects), doc.UndoCount
+    Gui.runCommand("Elastica_FitPiecewise")
+    settle()
+    form, buttons = panel("ElasticaPiecewisePanel")
+    check("piecewise: task panel open", form is not None and buttons is not None)
+    form.findChild(QtGui.QSpinBox, "samplesBox").setValue(120)
+    form.findChild(QtGui.QPushButton, "fitButton").click()
+    settle()
+    table = form.findChild(QtGui.QTableWidget, "segmentTable")
+    rows = table.rowCount()
+    check("piecewise: the table lists the pieces", rows >= 2, rows)
+    path = os.path.join(tempfile.mkdtemp(), "segments.csv")
+    real = QtGui.QFileDialog.getSaveFileName
+    QtGui.QFileDialog.getSaveFileName = staticmethod(lambda *a, **k: (path, "CSV (*.csv)"))
+    try:
+        form.findChild(QtGui.QPushButton, "exportButton").click()
+        settle()
+    finally:
+        QtGui.QFileDialog.getSaveFileName = real
+    lines = open(path).read().splitlines() if os.path.exists(path) else []
+    check("piecewise: export wrote the CSV", len(lines) == rows + 1, len(lines))
+    os.makedirs(OUT, exist_ok=True)
+    Gui.getMainWindow().grab().save(os.path.join(OUT, "piecewise_panel.png"))
+    press(buttons, "Ok")
+    check("piecewise: panel closed", panel("ElasticaPiecewisePanel")[0] is None)
+    new = [doc.getObject(n) for n in set(o.Name for o in doc.Objects) - names]
+    sketches = [o for o in new if o.TypeId == "Sketcher::SketchObject"]
+    feats = [o for o in new if type(getattr(o, "Proxy", None)).__name__ == "ElasticaPiecewise"]
+    check("piecewise: one sketch and one feature", len(sketches) == 1 and len(feats) == 1,
+          [o.Name for o in new])
+    check("piecewise: one undo step", doc.UndoCount == undo + 1, doc.UndoCount - undo)
+    check("piecewise: source unchanged", support.sketch_state(sk) == before)
+    out = sketches[0]
+    geos = out.Geometry
+    check("piecewise: one B-spline per piece", len(geos) == rows
+          and all(g.TypeId == "Part::GeomBSplineCurve" for g in geos), len(geos))
+    gaps = [(a.value(a.LastParameter) - b.value(b.FirstParameter)).Length
+            for a, b in zip(geos[:-1], geos[1:])]
+    turns = [abs(math.remainder(angle(a.tangent(a.LastParameter)[0])
+                                - angle(b.tangent(b.FirstParameter)[0]), 2 * math.pi))
+             for a, b in zip(geos[:-1], geos[1:])]
+    check("piecewise: joins coincident and tangent", max(gaps) < 1e-9 and max(turns) < 1e-9,
+          (max(gaps), max(turns)))
+    check("piecewise: tangent constraints at the joins",
+          [c.Type for c in out.Constraints] == ["Tangent"] * (rows - 1))
+    feat = feats[0]
+    check("piecewise: feature ok", feat.Status.startswith("ok") and feat.Pieces == rows,
+          feat.Status)
+    check("piecewise: view provider", type(feat.ViewObject.Proxy).__name__
+          == "ViewProviderElasticaPiecewise")
+    return sk
+
+
+def between_ends(doc):
+    from PySide import QtGui
+    from tests.freecad import test_design
+    sk = test_design.two_edge_sketch(doc, App.Placement(App.Vector(0, 0, -40), App.Rotation()))
+    doc.recompute()
+    cmd = Gui.Command.get("Elastica_BetweenEnds")
+    select((sk, "Edge1"))
+    check("design: inactive for one edge", not cmd.isActive())
+    select((sk, "Edge1"), (sk, "Edge2"))
+    check("design: active for two edges", cmd.isActive())
+    names, undo = set(o.Name for o in doc.Objects), doc.UndoCount
+    Gui.runCommand("Elastica_BetweenEnds")
+    settle()
+    form, buttons = panel("ElasticaDesignPanel")
+    check("design: task panel open", form is not None and buttons is not None)
+    text = form.findChild(QtGui.QLabel, "resultsLabel").text()
+    check("design: panel shows the energy", "energy" in text and "converged" in text, text[:80])
+    form.findChild(QtGui.QSpinBox, "nBox").setValue(20)
+    Gui.getMainWindow().grab().save(os.path.join(OUT, "design_panel.png"))
+    press(buttons, "Ok")
+    new = [doc.getObject(n) for n in set(o.Name for o in doc.Objects) - names]
+    sketches = [o for o in new if o.TypeId == "Sketcher::SketchObject"]
+    feats = [o for o in new if type(getattr(o, "Proxy", None)).__name__ == "ElasticaDesign"]
+    check("design: one sketch and one feature", len(sketches) == 1 and len(feats) == 1,
+          [o.Name for o in new])
+    check("design: one undo step", doc.UndoCount == undo + 1, doc.UndoCount - undo)
+    segs = [g for g in sketches[0].Geometry if g.TypeId == "Part::GeomLineSegment"]
+    check("design: N + 1 links", len(segs) == 21, len(segs))
+    a, b = segs[0], segs[-1]
+    ok = ((a.StartPoint - App.Vector(0, 0, 0)).Length < 1e-9
+          and (b.EndPoint - App.Vector(80, 30, 0)).Length < 1e-9
+          and abs(angle(a.EndPoint - a.StartPoint)) < 1e-9
+          and abs(angle(b.EndPoint - b.StartPoint) + math.pi / 2) < 1e-9)
+    check("design: ends and directions continue the edges", ok,
+          (a.StartPoint, b.EndPoint))
+    feat = feats[0]
+    check("design: feature ok", feat.Status.startswith("ok") and feat.Converged, feat.Status)
+    sk.movePoint(0, 2, App.Vector(10, 5, 0))
+    doc.recompute()
+    v = feat.Shape.Vertexes
+    first = min(v, key=lambda x: (feat.Placement.inverse().multVec(x.Point)
+                                  - App.Vector(10, 5, 0)).Length)
+    check("design: feature follows the moved edge",
+          (feat.Placement.inverse().multVec(first.Point) - App.Vector(10, 5, 0)).Length < 1e-9)
+
+
+def main():
+    Gui.activateWorkbench("ElasticaWorkbench")
+    settle()
+    doc = App.newDocument("GuiPiecewise")
+    doc.UndoMode = 1
+    piecewise(doc)
+    between_ends(doc)
+    Gui.SendMsgToActiveView("ViewFit")
+    settle(10)
+    view = Gui.ActiveDocument.ActiveView
+    view.viewTop()
+    Gui.SendMsgToActiveView("ViewFit")
+    settle(5)
+    shot = os.path.join(OUT, "piecewise_design_3d.png")
+    view.saveImage(shot, 1200, 800, "Current")
+    Gui.getMainWindow().grab().save(os.path.join(OUT, "piecewise_design.png"))
+    check("screenshot saved", os.path.getsize(shot) > 10000, shot)
+
+
+code = 1
+try:
+    main()
+    code = 0 if checks and all(c["ok"] for c in checks) else 1
+except Exception:
+    check("no exception", False, traceback.format_exc())
+finally:
+    os.makedirs(OUT, exist_ok=True)
+    with open(os.path.join(OUT, "result_piecewise_design.json"), "w") as f:
+        json.dump({"passed": code == 0, "checks": checks}, f, indent=1)
+    for d in list(App.listDocuments()):
+        App.closeDocument(d)
+    sys.stdout.flush()
+    os._exit(code)
