@@ -42,10 +42,16 @@ K_MAX = 30.0
 ELL_MAX = 400.0
 #: evaluations per local SLSQP solve unless ``max_iter`` says otherwise
 DEFAULT_MAX_EVAL = 400
+#: largest change of log k, s0 or log|ℓ| in one screening solve
+SCREEN_STEP = 2.0
+#: shapes taken from the shape-space scan, and how many of them (best F) are screened
+N_SCAN = 30
+N_SCAN_PROFILE = 6
+N_SCAN_KEPT = 6
 #: evaluations of each start's screening solve (the best few are then refined)
 SCREEN_EVAL = 40
 #: how many of the best screened solutions get the parameter-correction refinement
-N_REFINE = 2
+N_REFINE = 3
 #: outer parameter-correction rounds at most
 N_PROJECTION = 2
 #: a screened start is refined only if its objective is within this factor of the best's
@@ -171,7 +177,7 @@ class _LogChart:
         return np.array([q[0] if self.log_k else 1.0, 1.0, q[2]])
 
 
-def _local(problem, q, tau, max_eval):
+def _local(problem, q, tau, max_eval, max_step=None):
     """One SLSQP solve of the reduced problem from q with fixed parameters tau.
 
     Solved in the log chart (:class:`_LogChart`), preconditioned by the
@@ -197,7 +203,13 @@ def _local(problem, q, tau, max_eval):
         c, J = z_fun.eq(z0 + M @ y)
         return c, J @ M
 
+    # screening solves get a trust box: log k, s0 and log|ℓ| change by at most
+    # max_step (short SLSQP runs otherwise fly off to k → ∞ or ℓ → 0 from starts
+    # that lie in a good basin); refinement runs are free
+    box = np.inf if max_step is None else max_step / max(float(np.abs(M).sum(axis=1).max()), 1e-300)
     out = minimize(fun, np.zeros(3), eq=eq if red.n_eq else None, n_eq=red.n_eq,
+                   lower=np.full(3, -box) if max_step else None,
+                   upper=np.full(3, box) if max_step else None,
                    max_eval=max_eval, eq_tol=1e-12, feas_tol=1e-9, xtol_rel=0.0,
                    ftol_rel=1e-14, ftol_abs=1e-30)
     out.x = chart.to_q(z0 + M @ out.x)
@@ -300,8 +312,30 @@ def _start_shapes(problem, pts, start):
             if start is None and np.isfinite(cand.k):
                 qs.append(np.array([cand.k, cand.s0, cand.ell]))
     if start is None:
-        qs.extend(shape_scan(problem.tau0, problem.geom.theta - problem.geom.theta[0]))
+        scanned = shape_scan(problem.tau0, problem.geom.theta - problem.geom.theta[0],
+                             keep=N_SCAN)
+        # the best few by turning profile, and the best few of a wider scan by F
+        qs.extend(scanned[:N_SCAN_PROFILE])
+        qs.extend(_best_by_objective(problem, scanned[N_SCAN_PROFILE:], N_SCAN_KEPT))
     return qs, degenerate, residuals, init_curve
+
+
+def _best_by_objective(problem, qs, keep):
+    """The ``keep`` shapes with the smallest reduced objective at the start itself.
+
+    The turning-profile scan is blind to position; one evaluation of F per
+    shape is cheap and ranks the scanned starts far better (nearly straight
+    input, whose turning profile is tiny, needs it most).
+    """
+    red = problem.reduced(problem.tau0)
+    scored = []
+    for q in qs:
+        f = red.fun(q)[0]
+        if np.isfinite(f):
+            scored.append((f, q))
+    problem.evaluations += red.evaluations
+    scored.sort(key=lambda item: item[0])
+    return [q for _, q in scored[:keep]]
 
 
 def fit(points, *, fix_endpoints=False, fix_tangents=False, start=None, max_iter=None,
@@ -330,8 +364,8 @@ def fit(points, *, fix_endpoints=False, fix_tangents=False, start=None, max_iter
 
     first = []
     for q in _distinct(qs):
-        out, red = _local(problem, q, problem.tau0, min(SCREEN_EVAL, max_eval))
-        if red.elastica(out.x) is not None:
+        out, red = _local(problem, q, problem.tau0, min(SCREEN_EVAL, max_eval), SCREEN_STEP)
+        if np.isfinite(out.f) and red.elastica(out.x) is not None:
             first.append((out.f, out.x))
     first.sort(key=lambda item: item[0])
     best = None
