@@ -77,11 +77,16 @@ def _fit_piecewise():
 
 def run_engine(points, opts, closed):
     """The engine's piecewise fit of (n, 2) ``points`` with ``opts``."""
-    return _fit_piecewise()(
-        points, opts["tolerance"], continuity=opts["continuity"], closed=closed,
-        hold_ends=opts["hold_ends"], no_inflection=opts["no_inflection"],
-        max_curvature=opts["max_curvature"] or None, max_length=opts["max_length"] or None,
-        max_segments=opts["max_segments"], compare_bisection=False)
+    import inspect
+    func = _fit_piecewise()
+    extra = {}
+    if "compare_bisection" in inspect.signature(func).parameters:
+        extra["compare_bisection"] = False  # §5's bisection is for the bench, not for users
+    return func(points, opts["tolerance"], continuity=opts["continuity"], closed=closed,
+                hold_ends=opts["hold_ends"], no_inflection=opts["no_inflection"],
+                max_curvature=opts["max_curvature"] or None,
+                max_length=opts["max_length"] or None, max_segments=opts["max_segments"],
+                **extra)
 
 
 def _vec(p):

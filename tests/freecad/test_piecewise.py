@@ -18,7 +18,7 @@ from unittest import mock
 import numpy as np
 
 import freecad_elastica
-from freecad_elastica.app import api, piecewise_api, piecewise_fit
+from freecad_elastica.app import api, piecewise_api, piecewise_fit, piecewise_input
 
 from .support import App, Part, V, DocTestCase, distance_curve_elastica, sketch_state, tilted
 
@@ -245,10 +245,24 @@ class TestPiecewiseRefusals(DocTestCase):
         self.refused("tolerance", fs, self.sketch, tolerance=-1)
         self.refused("csv or json", api.export_segment_table, self.sketch, "/tmp/t.xlsx")
 
+    def known_fit(self):
+        """The two arcs the sketch is made of, as a finished fit (no engine run)."""
+        from freecad_elastica.app.piecewise_feature import _StoredResult
+        from freecad_elastica.engine.circular_arc import CircularArc
+        arcs = [CircularArc.through((0.0, 0.0), 0.0, 1 / 40, 20 * math.pi),
+                CircularArc.through((40.0, 40.0), math.pi / 2, -1 / 30, 15 * math.pi)]
+        data = {"pieces": [a.to_dict() for a in arcs], "closed": False, "continuity": "G1",
+                "max_distance": 0.0, "converged": True, "message": ""}
+        curve = piecewise_input.planar_curve(self.sketch, (), 60)
+        return piecewise_fit.PlanarPiecewise(curve, _StoredResult(data), piecewise_fit.options())
+
     def test_failure_while_writing_rolls_back(self):
         real = piecewise_fit.write_sketch
-        fit = piecewise_api.fit_selection(self.sketch, (), piecewise_fit.options(
-            tolerance=0.5, samples=60))
+        fit = self.known_fit()
+        # the written B-splines follow the sketch's own arcs
+        for g, (centre, radius) in zip(fit.bsplines, ((V(0, 40, 0), 40), (V(70, 40, 0), 30))):
+            radii = [(g.value(u) - centre).Length for u in np.linspace(0, 1, 200)]
+            self.assertLess(max(abs(r - radius) for r in radii), 1e-3)
 
         def half_written(*args, **kw):
             real(*args, **kw)
