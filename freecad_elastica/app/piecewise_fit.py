@@ -97,6 +97,11 @@ def _unit(angle):
     return np.array([math.cos(angle), math.sin(angle)])
 
 
+def _angle(el, t):
+    """Tangent angle at one ``t`` as a float (the engine may return a 1-element array)."""
+    return float(np.asarray(el.tangent_angle(float(t)), dtype=float).reshape(-1)[0])
+
+
 def _mean_direction(a, b):
     d = _unit(a) + _unit(b)
     n = float(np.hypot(*d))
@@ -113,14 +118,13 @@ def join_frames(pieces, closed, continuity):
     ends = []
     for el in pieces:
         p0, p1 = np.asarray(el.points(np.array([0.0, 1.0])), float)
-        a0, a1 = float(el.tangent_angle(0.0)), float(el.tangent_angle(1.0))
+        a0, a1 = _angle(el, 0.0), _angle(el, 1.0)
         ends.append([p0, _unit(a0), p1, _unit(a1)])
     for i in range(m if closed else m - 1):
         j = (i + 1) % m
         ends[i][2] = ends[j][0]
         if continuity != "G0":
-            d = _mean_direction(float(pieces[i].tangent_angle(1.0)),
-                                float(pieces[j].tangent_angle(0.0)))
+            d = _mean_direction(_angle(pieces[i], 1.0), _angle(pieces[j], 0.0))
             ends[i][3] = d
             ends[j][1] = d
     return ends

@@ -123,6 +123,17 @@ def piecewise(doc):
           feat.Status)
     check("piecewise: view provider", type(feat.ViewObject.Proxy).__name__
           == "ViewProviderElasticaPiecewise")
+    # editing the feature: the panel shows its pieces without fitting again; OK keeps them
+    Gui.Selection.clearSelection()
+    Gui.ActiveDocument.setEdit(feat.Name, 0)
+    settle()
+    form, buttons = panel("ElasticaPiecewisePanel")
+    shown = form.findChild(QtGui.QTableWidget, "segmentTable").rowCount() if form else -1
+    check("piecewise: edit panel shows the pieces", shown == rows, shown)
+    form.findChild(QtGui.QCheckBox, "noInflectionBox").setChecked(False)
+    press(buttons, "Ok")
+    check("piecewise: edit applied", panel("ElasticaPiecewisePanel")[0] is None
+          and feat.Status.startswith("ok") and feat.Pieces == rows, feat.Status)
     return sk
 
 
@@ -163,6 +174,17 @@ def between_ends(doc):
           (a.StartPoint, b.EndPoint))
     feat = feats[0]
     check("design: feature ok", feat.Status.startswith("ok") and feat.Converged, feat.Status)
+    # editing the feature: N changes, the shape follows
+    Gui.Selection.clearSelection()
+    Gui.ActiveDocument.setEdit(feat.Name, 0)
+    settle()
+    form, buttons = panel("ElasticaDesignPanel")
+    check("design: edit panel open", form is not None)
+    form.findChild(QtGui.QSpinBox, "nBox").setValue(12)
+    press(buttons, "Ok")
+    wire = [w for w in feat.Shape.SubShapes if w.ShapeType == "Wire"]
+    check("design: edit applied", feat.N == 12 and wire and len(wire[0].Edges) == 13,
+          (feat.N, len(wire[0].Edges) if wire else None))
     sk.movePoint(0, 2, App.Vector(10, 5, 0))
     doc.recompute()
     v = feat.Shape.Vertexes
