@@ -126,7 +126,8 @@ class PlanarDesign:
 
 def design_planar(first, second, opts):
     """Design between picks ``first`` and ``second`` ((object, subname) each); no document change."""
-    ends = design_ends.pick_ends(first, second)
+    ends = design_ends.pick_ends(first, second, (opts["start_angle"] is not None,
+                                                 opts["end_angle"] is not None))
     placement = design_ends.plane_of(ends)
     conditions = design_ends.end_conditions(ends, placement, opts["start_angle"], opts["end_angle"])
     start, a0, end, a1 = conditions

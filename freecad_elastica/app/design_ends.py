@@ -51,14 +51,17 @@ def _outward(edge, point):
     return d.normalize(), edge.valueAt(u0 if at_start else u1)
 
 
-def _edge_at_vertex(obj, vertex):
-    """The single global edge of ``obj`` that ends at ``vertex``."""
+def _edge_at_vertex(obj, vertex, given=False):
+    """The single global edge of ``obj`` that ends at ``vertex`` (with ``given``, the
+    direction is given and any edge there will do)."""
     edges = edges_in.to_global(obj, Part.getShape(obj).Edges)
     p = vertex.Point
     tol = 1e-7 * max(1.0, obj.Shape.BoundBox.DiagonalLength)
     found = [e for e in edges if not e.isClosed()
              and min((e.valueAt(e.FirstParameter) - p).Length,
                      (e.valueAt(e.LastParameter) - p).Length) <= tol]
+    if found and given:
+        return found[0]
     if len(found) != 1:
         raise FitInputError(
             "%s: %d edges end at the picked vertex; pick an edge, or give the direction"
@@ -66,8 +69,12 @@ def _edge_at_vertex(obj, vertex):
     return found[0]
 
 
-def pick_ends(first, second):
-    """Two :class:`End` objects from picks ``(object, "EdgeN" | "VertexN")``."""
+def pick_ends(first, second, given=(False, False)):
+    """Two :class:`End` objects from picks ``(object, "EdgeN" | "VertexN")``.
+
+    ``given``: per end, whether its direction is given (then a vertex where
+    several edges meet is accepted).
+    """
     shapes = [_sub_shape(obj, sub) for obj, sub in (first, second)]
     ends = []
     for k, ((obj, sub), shape) in enumerate(zip((first, second), shapes)):
@@ -82,7 +89,7 @@ def pick_ends(first, second):
             outward, point = _outward(shape, near)
             ends.append(End(obj, sub, point, outward, shape))
         elif shape.ShapeType == "Vertex":
-            edge = _edge_at_vertex(obj, shape)
+            edge = _edge_at_vertex(obj, shape, given[k])
             outward, point = _outward(edge, shape.Point)
             ends.append(End(obj, sub, point, outward, edge))
         else:

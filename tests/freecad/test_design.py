@@ -110,6 +110,23 @@ class TestDesignWritten(DocTestCase):
         self.assertIsNone(spline)
         self.check_curve(pts, None, (0, 0), 0.0, (80, 30), -math.pi / 2)
 
+    def test_vertex_where_edges_meet_needs_a_direction(self):
+        sk = self.doc.addObject("Sketcher::SketchObject", "Corner")
+        sk.addGeometry([Part.LineSegment(V(0, 0, 0), V(20, 0, 0)),
+                        Part.LineSegment(V(20, 0, 0), V(20, 20, 0)),
+                        Part.LineSegment(V(60, 40, 0), V(60, 60, 0))], False)
+        self.doc.recompute()
+        corner = [i + 1 for i, v in enumerate(sk.Shape.Vertexes)
+                  if (v.Point - V(20, 0, 0)).Length < 1e-9][0]
+        with self.assertRaises(ValueError) as ctx:
+            freecad_elastica.design_between_edges((sk, "Vertex%d" % corner), (sk, "Edge3"))
+        self.assertIn("2 edges end at the picked vertex", str(ctx.exception))
+        out = freecad_elastica.design_between_edges((sk, "Vertex%d" % corner), (sk, "Edge3"),
+                                                    start_angle=-45.0, N=10)
+        pts, spline = written(out)
+        # the end continues Edge3 tangentially: its free end (60, 40), entering it along +y
+        self.check_curve(pts, spline, (20, 0), -math.pi / 4, (60, 40), math.pi / 2)
+
     def test_each_kind_meets_its_ends(self):
         sk = two_edge_sketch(self.doc)
         for kind in ("turn_limited", "min_variation", "similarity_min_variation"):
