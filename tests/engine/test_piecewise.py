@@ -64,10 +64,12 @@ def assert_within(curves, pts, tol):
 
 @pytest.fixture(scope="module")
 def known_chain_fit():
+    # free ends: held end tangents would be estimates from the samples (~1e-4 rad
+    # here), which alone keeps the fit ~1e-6·L off; the joins are what is tested
     chain = three_elastica_chain()
-    pts = chain_points(chain, 150)
+    pts = chain_points(chain, 100)
     L = length_of(pts)
-    return chain, pts, L, fit_piecewise(pts, 1e-3 * L, continuity="G1")
+    return chain, pts, L, fit_piecewise(pts, 1e-3 * L, continuity="G1", hold_ends=False)
 
 
 def test_known_g1_chain_gives_exactly_three_pieces(known_chain_fit):

@@ -15,9 +15,11 @@ Pipeline:
 4. Joint fit (``joint_fit``) of the whole chain against (a thinning of)
    all input points, continuity and held ends as equality constraints,
    blade limits as inequalities.
-5. Deviation against *all* input points (two-sided).  While it exceeds
-   the tolerance, the worst piece is split in the middle and step 4 is
-   repeated, up to ``max_segments``.
+5. Deviation against *all* input points (two-sided).  If the joint fit
+   came out worse than its start, the start chain made exactly continuous
+   (Newton projection onto the join constraints) is kept instead.  While
+   the deviation exceeds the tolerance, the worst piece is split in the
+   middle and step 4 is repeated, up to ``max_segments``.
 
 Decisions: G2 needs equal curvature where the single fits know nothing of
 it, so its segmentation margin is smaller (``MARGIN``).  ``hold_ends`` does
@@ -40,7 +42,7 @@ from .joint_fit import Ends, joint_fit
 from .result import assemble
 
 #: points of the working sample used by the segmentation search
-WORK_POINTS = 400
+WORK_POINTS = 300
 #: part of the tolerance a single piece may use in the segmentation
 MARGIN = {"G0": 0.8, "G1": 0.8, "G2": 0.55}
 CONTINUITIES = ("G0", "G1", "G2")
@@ -78,10 +80,11 @@ def _working_indices(s, closed, count):
 def _deviations(pieces, pts, closed):
     """Two-sided deviation per piece against all ``pts``, and the owner of each point."""
     owner, _, dist = assign_to_chain(pieces, pts, closed)
+    poly = np.vstack([pts, pts[:1]]) if closed else pts  # the closing segment counts too
     dev = np.zeros(len(pieces))
     for i, piece in enumerate(pieces):
         mine = dist[owner == i]
-        back = polyline_distance(piece.points(np.linspace(0.0, 1.0, 513)), pts)
+        back = polyline_distance(piece.points(np.linspace(0.0, 1.0, 513)), poly)
         dev[i] = max(float(np.max(mine)) if len(mine) else 0.0, float(np.max(back)))
     return dev, owner, dist
 
@@ -136,11 +139,13 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     limits_n = limits.scaled(L)
 
     work = _working_indices(s, closed, WORK_POINTS)
-    angles = (np.array([local_frame(P, s, int(i), closed, side=-1)[0] for i in work]),
-              np.array([local_frame(P, s, int(i), closed, side=1)[0] for i in work]))
+    before = np.array([local_frame(P, s, int(i), closed, side=-1) for i in work])
+    after = np.array([local_frame(P, s, int(i), closed, side=1) for i in work])
+    angles = (before[:, 0], after[:, 0])
     fitter = segmentation.SpanFitter(P[work], s[work], angles, closed=closed, continuity=continuity,
                                      tolerance=tol_n, margin=MARGIN[continuity],
                                      limits=limits_n, single_fit=single_fit)
+    fitter.jumps = np.abs(after[:, 1] - before[:, 1])
     last = len(work) - 1
     cands = segmentation.greedy(fitter, 0, last, max_segments=max_segments,
                                 min_pieces=2 if closed else 1)
@@ -163,6 +168,15 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                             ends=ends, limits=limits_n, scale=tol_n,
                             owner=_owner(cands, work, len(data_pts), closed))
         dev, owner, dist = _deviations(outcome.pieces, data_pts, closed)
+        if np.max(dev) > tol_n:
+            # the joint fit may end in a worse local minimum than the pieces it
+            # started from: then keep those pieces, only made exactly continuous
+            plain = joint_fit(templates, data_pts, closed=closed, continuity=continuity,
+                              ends=ends, limits=limits_n, scale=tol_n, rounds=0,
+                              owner=_owner(cands, work, len(data_pts), closed))
+            dev2, owner2, dist2 = _deviations(plain.pieces, data_pts, closed)
+            if np.max(dev2) < np.max(dev):
+                outcome, dev, owner, dist = plain, dev2, owner2, dist2
         worst = int(np.argmax(dev))
         if dev[worst] <= tol_n or len(cands) >= max_segments:
             break

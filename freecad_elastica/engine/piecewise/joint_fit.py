@@ -218,14 +218,14 @@ def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
     x = chain.x0()
     n_eq, n_ineq = chain.n_eq(), chain.n_ineq()
     lower = chain.bounds()
-    evaluations, message, converged, f_prev = 0, "", True, np.inf
+    evaluations, message, converged, f_prev = 0, "start chain projected onto the joins", True, np.inf
     fixed = owner is not None
     if fixed:
         owner = np.asarray(owner, dtype=int)
         tau = _project(chain.build(x), pts, owner)
     else:
         owner, tau, _ = assign_to_chain(chain.build(x), pts, closed)
-    for _ in range(rounds):
+    for _ in range(max(rounds, 0)):
         lengths = [pc.length_and_grad(p)[0] for p in chain.build(x)]
         data = _piece_data(owner, tau, pts, lengths, per_piece)
         res = _residuals(chain, data, pts, scale)

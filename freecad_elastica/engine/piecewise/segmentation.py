@@ -40,6 +40,8 @@ MIN_SPAN = 5
 INITIAL_STARTS = 2
 #: Gauss-Newton iterations per span fit in the search (a verdict, not a polish)
 SEARCH_ITER = 20
+#: a join whose two windows deviate less than this part of the tolerance is left alone
+CLEAN_JOIN = 0.01
 
 
 @dataclasses.dataclass
@@ -81,6 +83,7 @@ class SpanFitter:
         self.margin = margin
         self.limits = limits
         self.single_fit = single_fit
+        self.jumps = None  # |κ after − κ before| per sample, when the caller provides it
         self.cache = {}
         self.thorough = set()
         self.fits = 0
@@ -310,7 +313,10 @@ def balance(fitter, cands, *, passes=1):
     elastica it is least at the true join.  A move is kept when both whole
     pieces stay within the full tolerance and the blade limits (the margin
     may be used up for a while: a piece whose other end is still misplaced
-    gets its share back when that join moves on the next step).
+    gets its share back when that join moves on the next step).  Joins
+    whose windows already deviate less than ``CLEAN_JOIN`` of the tolerance
+    are not searched (on smooth input that is most of them; the search is
+    the costly part of the segmentation).
     """
     cands = list(cands)
     for _ in range(passes):
@@ -329,10 +335,19 @@ def balance(fitter, cands, *, passes=1):
                 return (fitter(b - w, b, thorough=True).deviation
                         + fitter(b, b + w, thorough=True).deviation)
 
+            if cost(b0) < CLEAN_JOIN * fitter.tolerance:
+                continue  # both sides already look like one elastica each: nothing to gain
+
             # a coarse scan first (fits straddling a join have local minima,
             # so the cost is not unimodal far from the join), then refine
-            step = max(1, (hi - lo) // 8)
+            step = max(1, (hi - lo) // 4)
             grid = list(range(lo, hi + 1, step))
+            if fitter.jumps is not None:
+                # where the one-sided curvatures differ most: a G1 join's basin
+                # is only a few samples wide and a coarse grid can miss it
+                idx = np.arange(lo, hi + 1)
+                jump = int(idx[np.argmax(fitter.jumps[idx % fitter.n])])
+                grid += [jump - 1, jump, jump + 1]
             centre = min(grid, key=cost)
             lo, hi = max(lo, centre - step), min(hi, centre + step)
             while hi - lo > 2:
