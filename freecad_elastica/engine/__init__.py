@@ -16,3 +16,4 @@ from .initializer import InitialGuess, initial_guess  # noqa: F401
 from .design import DesignResult, design  # noqa: F401
 from .discrete import DiscreteElastica, fit_discrete  # noqa: F401
 from .continuous_fit import fit  # noqa: F401
+from .piecewise import PiecewiseResult, fit_piecewise  # noqa: F401
