@@ -12,7 +12,8 @@ from . import engine  # noqa: F401  (pure Python, always there)
 
 # names served lazily from the FreeCAD-facing package (PEP 562)
 _FREECAD_API = ("fit_edge", "fit_sketch", "make_fit", "make_piecewise_fit",
-                "fit_sketch_piecewise", "make_design", "design_between_edges")
+                "fit_sketch_piecewise", "export_segment_table", "make_design",
+                "design_between_edges")
 
 
 def __getattr__(name):
