@@ -1,15 +1,17 @@
 """The joint fit of a whole chain of elastica with the continuity as constraints (§5).
 
-All pieces' seven parameters (k, s0, ℓ, S, φ, x0, y0) are optimized in one
-SLSQP run.  The objective is the sum over pieces of the §4 objective
+All pieces' seven parameters (k, s0, ℓ, S, φ, x0, y0) are optimized
+together: a constrained Gauss–Newton (``solver.gauss_newton``) in the
+midpoint chart of ``chart``, then, when blade limits are set, NLopt SLSQP
+with them as inequalities.  The objective is the sum over pieces of the §4 objective
 
     F_i = ½ Σ_j w_j |γ_i(τ_j) − x_j|²
 
 over the input samples x_j assigned to piece i, with τ_j the foot
-parameters.  Between SLSQP runs the samples are re-assigned to the nearest
-piece and their τ_j re-projected (parameter correction), so the joins slide
-to where the data want them and an exact elastica chain is recovered
-exactly, not only to the accuracy of the chord-length parameterization.
+parameters, re-projected at every evaluation (parameter correction): the
+objective is the orthogonal distance, zero exactly when the samples lie on
+the chain, so an exact elastica chain is recovered exactly, not only to
+the accuracy of the chord-length parameterization.
 
 Constraints at each join i → i+1 (and last → first for a closed chain):
 G0: γ_i(1) = γ_{i+1}(0); G1: plus equal tangent angles, taken as the
