@@ -344,8 +344,12 @@ def _polish(chain, x, steps=4):
         if np.max(np.abs(c)) < 1e-15 or not (np.all(np.isfinite(c)) and np.all(np.isfinite(jac))):
             break
         dx = np.linalg.lstsq(jac, c, rcond=None)[0]
-        trial = x - dx
-        if not np.max(np.abs(chain.eq(trial)[0])) < np.max(np.abs(c)):
+        trial = np.maximum(x - dx, chain.bounds())  # keep k >= 0 and S > 0
+        try:
+            better = np.max(np.abs(chain.eq(trial)[0])) < np.max(np.abs(c))
+        except (ValueError, ArithmeticError):  # the step left the model (ℓ = 0, ...)
+            better = False
+        if not better:
             break
         x = trial
     return x
