@@ -77,11 +77,11 @@ def mp_zeta(s, k):
 
 @pytest.mark.parametrize("k", [0.3, 0.9089, 1 - 1e-9, 1.0, 1 + 1e-9, 1.4, 2.5])
 def test_basic_zeta_against_mpmath(k):
-    mp.mp.dps = 20
     # mpmath is slow for m > 1: fewer points there (test_elliptic covers more)
     s = np.array([-3.4, -0.8, 0.5, 2.6]) if k < 1 else np.array([-1.9, 2.6])
     got = basic_zeta(s, k)
-    ref = np.array([mp_zeta(mp.mpf(x), k) for x in s])
+    with mp.workdps(20):  # local: mpmath's precision is global state
+        ref = np.array([mp_zeta(mp.mpf(x), k) for x in s])
     assert np.max(np.abs(got - ref)) < 1e-13
 
 

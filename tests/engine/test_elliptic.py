@@ -15,7 +15,13 @@ from scipy.integrate import quad
 from freecad_elastica.engine import elliptic
 from freecad_elastica.engine.errors import ElasticaError
 
-mp.mp.dps = 25
+
+
+@pytest.fixture(autouse=True)
+def _mpmath_precision():
+    """25 digits for every reference here (mpmath's precision is global state)."""
+    with mp.workdps(25):
+        yield
 
 K_VALUES = [0.0, 1e-6, 0.2, 0.5, 0.7071, 0.75, 0.9089, 0.99, 1 - 1e-8, 1 - 1e-12,
             1.0, 1 + 1e-12, 1 + 1e-8, 1.01, 1.3, 1.5, 3.0, 10.0, 50.0]
