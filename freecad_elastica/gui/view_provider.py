@@ -7,7 +7,8 @@ import FreeCAD as App
 import FreeCADGui as Gui
 
 from ..app import comb, edges_in
-from . import coin_lines, resources
+from . import coin_lines
+from .view_base import EditableViewProvider, source_link
 
 FIT_COLOR = (0.1, 0.4, 0.85)
 COMB_COLOR = (0.85, 0.4, 0.1)
@@ -29,7 +30,10 @@ def ensure_properties(vobj):
             setattr(vobj, name, default)
 
 
-class ViewProviderElasticaFit:
+class ViewProviderElasticaFit(EditableViewProvider):
+    ICON = "ElasticaFit"
+    MENU_TEXT = "Edit elastica fit"
+
     def __init__(self, vobj):
         vobj.Proxy = self
         ensure_properties(vobj)
@@ -43,9 +47,6 @@ class ViewProviderElasticaFit:
         self.Object = vobj.Object
         self.comb_root = coin.SoSeparator()
         vobj.RootNode.addChild(self.comb_root)  # under the object's placement
-
-    def getIcon(self):
-        return resources.icon("ElasticaFit")
 
     def updateData(self, obj, prop):
         if prop in ("Shape", "Status"):
@@ -79,41 +80,10 @@ class ViewProviderElasticaFit:
         except (ValueError, ArithmeticError, TypeError) as exc:  # display only: never fail the view
             App.Console.PrintWarning("%s: no curvature comb: %s\n" % (obj.Label, exc))
 
-    def doubleClicked(self, vobj):
-        Gui.ActiveDocument.setEdit(vobj.Object.Name, 0)
-        return True
-
-    def setupContextMenu(self, vobj, menu):
-        action = menu.addAction("Edit elastica fit")
-        action.triggered.connect(lambda: Gui.ActiveDocument.setEdit(vobj.Object.Name, 0))
-
-    def setEdit(self, vobj, mode=0):
-        if mode != 0:
-            return False  # let FreeCAD handle transform and other modes
+    def open_panel(self, obj):
         from . import task_panel
-        obj = vobj.Object
-        src = obj.Source
-        if not src or src[0] is None:
-            App.Console.PrintError("%s has no source to fit\n" % obj.Label)
+        src = source_link(obj)
+        if src is None:
             return False
-        Gui.Control.showDialog(task_panel.FitTaskPanel(src[0], list(src[1] or ()), feature=obj))
+        Gui.Control.showDialog(task_panel.FitTaskPanel(src[0], src[1], feature=obj))
         return True
-
-    def unsetEdit(self, vobj, mode=0):
-        if mode != 0:
-            return False
-        Gui.Control.closeDialog()
-        return True
-
-    # state lives in properties (both spellings, 0.20 and 1.0)
-    def __getstate__(self):
-        return None
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
