@@ -11,6 +11,7 @@ import FreeCAD as App
 import Part
 
 from . import design_curve
+from .feature_properties import add_missing_properties
 from .errors import FitInputError
 
 #: (type, name, tooltip, option) of the inputs
@@ -49,21 +50,8 @@ OPTION_OF = {name: opt for _, name, _, opt in INPUTS if opt}
 
 def ensure_properties(obj):
     """Add missing properties only, so older documents gain new ones."""
-    for typ, name, tip, opt in INPUTS:
-        if name not in obj.PropertiesList:
-            obj.addProperty(typ, name, "Elastica", tip)
-            if name == "Kind":
-                obj.Kind = list(design_curve.KINDS)
-                obj.Kind = design_curve.DEFAULTS["kind"]
-            elif name == "Output":
-                obj.Output = list(design_curve.OUTPUTS)
-                obj.Output = design_curve.DEFAULTS["output"]
-            elif opt:
-                setattr(obj, name, design_curve.DEFAULTS[opt])
-    for typ, name, tip in RESULTS:
-        if name not in obj.PropertiesList:
-            obj.addProperty(typ, name, "Result", tip)
-        obj.setEditorMode(name, 1)
+    add_missing_properties(obj, INPUTS, RESULTS, design_curve.DEFAULTS, {
+        "Kind": (design_curve.KINDS, "kind"), "Output": (design_curve.OUTPUTS, "output")})
 
 
 def options_of(obj):

@@ -17,6 +17,7 @@ import Part
 
 from . import piecewise_fit, piecewise_input
 from .errors import FitInputError
+from .feature_properties import add_missing_properties
 
 #: (type, name, tooltip, option) of the inputs; option None = not an option
 INPUTS = (
@@ -54,18 +55,8 @@ OPTION_OF = {name: opt for _, name, _, opt in INPUTS if opt}
 
 def ensure_properties(obj):
     """Add missing properties only, so older documents gain new ones."""
-    for typ, name, tip, opt in INPUTS:
-        if name not in obj.PropertiesList:
-            obj.addProperty(typ, name, "Elastica", tip)
-            if name == "Continuity":
-                obj.Continuity = list(piecewise_fit.CONTINUITIES)
-                obj.Continuity = piecewise_fit.DEFAULTS["continuity"]
-            elif opt:
-                setattr(obj, name, piecewise_fit.DEFAULTS[opt])
-    for typ, name, tip in RESULTS:
-        if name not in obj.PropertiesList:
-            obj.addProperty(typ, name, "Result", tip)
-        obj.setEditorMode(name, 1)
+    add_missing_properties(obj, INPUTS, RESULTS, piecewise_fit.DEFAULTS, {
+        "Continuity": (piecewise_fit.CONTINUITIES, "continuity")})
     for name in ("PiecesData", "InputsKey"):
         obj.setEditorMode(name, 2)  # hidden: the proxy's memory
 
