@@ -80,8 +80,7 @@ class _Chain:
         return np.concatenate([pc.params_of(p) for p in self.templates])
 
     def bounds(self):
-        lo = np.full(7 * self.m, -np.inf)
-        lo[0::7] = 0.0
+        lo = np.full(7 * self.m, -np.inf)  # k is signed (``pieces``): no bound at k = 0
         lo[3::7] = 1e-9
         for i, mask in enumerate(self.masks):
             lo[7 * i:7 * i + 7][~mask] = -np.inf
@@ -344,7 +343,7 @@ def _polish(chain, x, steps=4):
         if np.max(np.abs(c)) < 1e-15 or not (np.all(np.isfinite(c)) and np.all(np.isfinite(jac))):
             break
         dx = np.linalg.lstsq(jac, c, rcond=None)[0]
-        trial = np.maximum(x - dx, chain.bounds())  # keep k >= 0 and S > 0
+        trial = np.maximum(x - dx, chain.bounds())  # keep S > 0
         try:
             better = np.max(np.abs(chain.eq(trial)[0])) < np.max(np.abs(c))
         except (ValueError, ArithmeticError):  # the step left the model (ℓ = 0, ...)
