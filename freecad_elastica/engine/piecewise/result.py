@@ -9,7 +9,7 @@ from ..objective import r4
 from ..results import FitResult
 from . import blade
 from .geometry import wrap_angle
-from .table import SegmentTable, segment_row
+from .table import SegmentTable, curve_dict, segment_row, strict
 
 
 @dataclasses.dataclass
@@ -53,8 +53,15 @@ class PiecewiseResult:
         return len(self.segments)
 
     def to_dict(self, *, with_points=False):
-        return {
-            "segments": [seg.to_dict(with_points=with_points) for seg in self.segments],
+        """Strict-JSON-ready: arcs carry k = None with kind "arc" (see ``table``)."""
+        segments = []
+        for seg in self.segments:
+            d = seg.to_dict(with_points=with_points)
+            d["elastica"] = curve_dict(seg.elastica)
+            d["start"] = curve_dict(seg.start)
+            segments.append(d)
+        return strict({
+            "segments": segments,
             "count": len(self.segments),
             "max_distance": float(self.max_distance),
             "tolerance": float(self.tolerance),
@@ -70,7 +77,7 @@ class PiecewiseResult:
             "search_segments": int(self.search_segments),
             "single_fits": int(self.single_fits),
             "hold_ends": bool(self.hold_ends),
-        }
+        })
 
 
 def to_input_units(curve, centre, scale):

@@ -6,6 +6,16 @@ of the piece reads off directly), length, the seven parameters
 (k, s0, ℓ, S, φ, x0, y0) of §2.2, the maximum |curvature| and its bend
 radius, whether the piece has an inflection inside, its maximum deviation
 from the input, and one ``meets_*`` column per blade limit that was set.
+
+Strict JSON (no NaN / Infinity tokens): the ``kind`` column says what the
+piece is — "elastica" (0 < k < ∞), "line" (k = 0) or "arc" (a circular
+arc, the k → ∞ member of the family, where S is the radius and |ℓ| the
+swept angle: see ``engine.circular_arc``).  For an arc ``k`` is written
+as ``null`` (an empty CSV cell) rather than ∞; ``min_bend_radius`` is
+``null`` for a line (no bend).  Any other non-finite number would be a bug
+and is also written as ``null`` by :func:`strict`, so ``to_json`` always
+gives valid JSON that ``Elastica.from_dict`` reads back (kind "arc" with
+k null gives the arc).
 """
 
 import csv
@@ -15,7 +25,7 @@ import math
 
 import numpy as np
 
-COLUMNS = ("index", "start_x", "start_y", "end_x", "end_y", "start_angle", "end_angle",
+COLUMNS = ("index", "kind", "start_x", "start_y", "end_x", "end_y", "start_angle", "end_angle",
            "start_angle_deg", "end_angle_deg", "length", "k", "s0", "ell", "S", "phi", "x0",
            "y0", "max_curvature", "min_bend_radius", "inflection", "max_deviation")
 
@@ -28,7 +38,7 @@ class SegmentTable:
         self.columns = COLUMNS + tuple(limit_columns)
 
     def to_dict(self):
-        return {"columns": list(self.columns), "rows": [dict(r) for r in self.rows]}
+        return strict({"columns": list(self.columns), "rows": [dict(r) for r in self.rows]})
 
     def to_json(self, indent=2):
         return json.dumps(self.to_dict(), indent=indent, allow_nan=False)
@@ -43,6 +53,32 @@ class SegmentTable:
 
     def __len__(self):
         return len(self.rows)
+
+
+def strict(value):
+    """``value`` (dicts, lists, scalars) with every non-finite float replaced by None."""
+    if isinstance(value, dict):
+        return {k: strict(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [strict(v) for v in value]
+    if isinstance(value, (float, np.floating)):
+        return float(value) if math.isfinite(value) else None
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+def curve_dict(curve):
+    """``curve.to_dict()`` for strict JSON: an arc's k = ∞ as None (its kind says "arc")."""
+    if curve is None:
+        return None
+    d = dict(curve.to_dict())
+    d.setdefault("kind", getattr(curve, "kind", "elastica"))
+    if d["kind"] == "arc":
+        d["k"] = None
+    return strict(d)
 
 
 def _cell(value):
@@ -61,6 +97,7 @@ def segment_row(index, piece, max_curvature, inflection, deviation, checks):
     a1 = a0 + float(turning[-1] - turning[0])
     row = {
         "index": int(index),
+        "kind": piece.kind,
         "start_x": float(p0[0]), "start_y": float(p0[1]),
         "end_x": float(p1[0]), "end_y": float(p1[1]),
         "start_angle": a0, "end_angle": a1,
@@ -73,6 +110,8 @@ def segment_row(index, piece, max_curvature, inflection, deviation, checks):
     }
     for name in ("k", "s0", "ell", "S", "phi", "x0", "y0"):
         row[name] = float(getattr(piece, name))
+    if piece.kind == "arc":
+        row["k"] = None  # k = ∞: the kind column says "arc" (strict JSON has no Infinity)
     for name, ok in checks.items():
         row["meets_" + name] = bool(ok)
     return row
