@@ -15,7 +15,10 @@ Pipeline (each step documented in its module):
    projection; analytic gradient; end conditions as linear eliminations or
    equality constraints).
 5. The best starts are refined with parameter correction
-   (:mod:`.fit_projection`): the objective becomes the orthogonal distance.
+   (:mod:`.fit_projection`): the objective becomes the orthogonal distance,
+   minimized over all seven parameters (:mod:`.fit_polish`), then once more
+   in the intrinsic chart of :mod:`.fit_chart` (curvature data and midpoint
+   frame), where the flat valleys of nearly straight input are straight.
 6. The exact line and circular arc (λ = 0) compete as well; the smallest
    objective that meets the asked constraints wins.
 """
@@ -278,6 +281,36 @@ def _refine(problem, q, max_eval, give_up_above=np.inf):
     return out, red, tau, iterations
 
 
+def finish_start(problem, q, max_eval=DEFAULT_MAX_EVAL, give_up_above=np.inf):
+    """Refinement and polish of one screened shape q: (outcome, FootProblem, iterations, curve).
+
+    None when the chain is abandoned (see :func:`_refine`).  The polish runs
+    twice: in the seven parameters, then in the intrinsic chart of
+    :mod:`.fit_chart`, whose result is kept when it is lower and converged —
+    the first alone stops up to 30% (in F) above the bottom of the flat
+    valleys of nearly straight input.  Shared with the exhaustive multi-start check
+    (tests, bench/global_check.py), so both measure the same local solver.
+    """
+    refined = _refine(problem, q, max_eval, give_up_above)
+    if refined is None:
+        return None
+    out, red, tau, iters = refined
+    curve = red.elastica(out.x)
+    if curve is None:
+        return None
+    common = dict(theta_a=problem.theta_a, theta_b=problem.theta_b, max_eval=max_eval)
+    out, fp, curve = polish(curve, problem.P, problem.weights, tau, problem.mode, **common)
+    problem.evaluations += fp.evaluations
+    iters += out.iterations
+    out2, fp2, curve2 = polish(curve, problem.P, problem.weights, fp.tau, problem.mode,
+                               intrinsic=True, **common)
+    problem.evaluations += fp2.evaluations
+    iters += out2.iterations
+    if out2.converged and out2.f < out.f:
+        out, fp, curve = out2, fp2, curve2
+    return out, fp, iters, curve
+
+
 def _distinct(qs):
     """Drop repeated shape parameters (the initializer's variants often coincide)."""
     kept = []
@@ -372,19 +405,11 @@ def fit(points, *, fix_endpoints=False, fix_tangents=False, start=None, max_iter
     f_first = first[0][0] if first else np.inf
     chosen = _distinct([q for f, q in first if f <= REFINE_RATIO * f_first])[:N_REFINE]
     for q in chosen:
-        refined = _refine(problem, q, max_eval,
-                          give_up_above=1.5 * best[0].f if best is not None else np.inf)
-        if refined is None:
+        finished = finish_start(problem, q, max_eval,
+                                give_up_above=1.5 * best[0].f if best is not None else np.inf)
+        if finished is None:
             continue
-        out, red, tau, iters = refined
-        curve = red.elastica(out.x)
-        if curve is None:
-            continue
-        out, fp, curve = polish(curve, problem.P, problem.weights, tau, mode,
-                                theta_a=problem.theta_a, theta_b=problem.theta_b,
-                                max_eval=max_eval)
-        problem.evaluations += fp.evaluations
-        iters += out.iterations
+        out, fp, iters, curve = finished
         if best is None or out.f < best[0].f:
             best = (out, fp, fp.tau, iters, curve)
     candidates = []

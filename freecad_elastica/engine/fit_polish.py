@@ -30,6 +30,7 @@ import numpy as np
 from .elastica import Elastica
 from .elliptic import evaluate
 from .errors import ElasticaError
+from .fit_chart import ChartedProblem
 from .slsqp import SLSQPOutcome, minimize
 
 
@@ -169,7 +170,7 @@ RESTART_EVAL = 25
 MAX_RESTARTS = 16
 
 
-def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400):
+def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400, intrinsic=False):
     """SLSQP on F⊥ from the Elastica ``el`` (normalized frame); returns (outcome, problem, el).
 
     SLSQP is restarted every ``RESTART_EVAL`` evaluations with the
@@ -186,29 +187,47 @@ def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400):
     own error), or
     when the Gauss–Newton decrement ½|Pᵀ Mᵀ ∇F⊥|² (P: onto the
     constraints' null space) is below 1e-10·F — no step can gain more.
+
+    ``intrinsic``: solve in the coordinates of :mod:`.fit_chart` (curvature
+    data and midpoint frame) instead of the seven parameters; there the
+    nearly straight valleys are short and straight, so the same stopping
+    rules no longer end the run up to 30% above the valley's bottom.
     """
     prob = FootProblem(P, w, tau, mode, theta_a, theta_b)
     n_eq = prob.n_eq_of[mode]
-    p = el.params.astype(float)
-    f_prev = prob.fun(p)[0]
+    p_start = el.params.astype(float)
+    if intrinsic:
+        obj = ChartedProblem(prob, p_start)
+        x = obj.chart.to_v(p_start)
+        to_p = obj.to_p
+        if not obj.regular(x):  # k = 0 (a line): the chart is singular there
+            return (SLSQPOutcome(x=p_start, f=prob.fun(p_start)[0], evaluations=0,
+                                 iterations=0, converged=False,
+                                 message="intrinsic chart singular at the start",
+                                 constraint_violation=np.inf), prob, el)
+    else:
+        obj, x, to_p = prob, p_start, (lambda y: y)
+    f_prev = obj.fun(x)[0]
+    p = p_start
     evals = iters = 0
     status = None
+    failure = "evaluation limit (%d) reached" % max_eval
     for _ in range(MAX_RESTARTS):
-        M = _root_inverse(prob.gauss_newton_hessian(p))
-        if _decrement(prob, p, M, n_eq) <= 1e-10 * abs(f_prev) + 1e-26:
+        M = _root_inverse(obj.gauss_newton_hessian(x))
+        if _decrement(obj, x, M, n_eq) <= 1e-10 * abs(f_prev) + 1e-26:
             status = "Gauss-Newton decrement below tolerance"
             break
         budget = min(RESTART_EVAL, max_eval - evals)
         if budget <= 0:
             break
-        p0 = p
+        x0 = x
 
-        def fun(y, p0=p0, M=M):
-            f, g = prob.fun(p0 + M @ y)
+        def fun(y, x0=x0, M=M):
+            f, g = obj.fun(x0 + M @ y)
             return f, M.T @ g
 
-        def eq(y, p0=p0, M=M):
-            c, J = prob.eq(p0 + M @ y)
+        def eq(y, x0=x0, M=M):
+            c, J = obj.eq(x0 + M @ y)
             return c, J @ M
 
         out = minimize(fun, np.zeros(7), eq=eq if n_eq else None, n_eq=n_eq, max_eval=budget,
@@ -216,7 +235,12 @@ def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400):
                        ftol_abs=1e-26)
         evals += out.evaluations
         iters += out.iterations
-        p = p0 + M @ out.x
+        x = x0 + M @ out.x
+        p0, p = p, to_p(x)
+        if p is None:  # SLSQP's best point is one the chart could map; be safe anyway
+            x, p = x0, p0
+            failure = "the intrinsic chart lost SLSQP's point"
+            break
         improvement, f_prev = f_prev - out.f, out.f
         if improvement <= 1e-6 * abs(out.f) + 1e-26:
             status = "restarted SLSQP gains < 1e-6 of F"
@@ -231,7 +255,7 @@ def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400):
     violation = float(np.max(np.abs(prob.eq(p)[0]))) if n_eq else 0.0
     result = SLSQPOutcome(x=p, f=f_prev, evaluations=evals, iterations=iters,
                           converged=status is not None,
-                          message=status or "evaluation limit (%d) reached" % max_eval,
+                          message=status or failure,
                           constraint_violation=violation)
     prob.fun(p)  # leave prob.tau at the final point's feet
     return result, prob, Elastica(*p)

@@ -1,0 +1,199 @@
+"""Intrinsic coordinates for the last polish: curvature data and the midpoint frame.
+
+In (k, s0, ℓ, S, φ, x0, y0) the nearly straight elastica are badly
+conditioned (Gauss–Newton condition ~1e11): a short piece near an
+inflection of ζ_k with k ≈ 1 and a long piece of a small-amplitude ζ_k
+look alike, and moving between them changes every parameter at once
+(on the nearly straight Bézier two nearby minima differ by 9% in S and by
+3.6 curve lengths in x0).  The fit's local solvers then stop in that long
+curved valley, up to 30% above its bottom in F.
+
+The chart used here describes the same curve by what stays put along that
+valley.  Curvature of the elastica obeys κ'' = C·κ − κ³/2 (from θ'' = −sin θ,
+(2.2), and its first integral); with arc length scaled to the segment
+(t ∈ [0, 1], κ̂ = L·κ) the curvature of ζ_k, 2k·cn (2.4), gives at the
+midpoint s_m = s0 + ℓ/2
+
+    u1 = κ̂(½)  = 2kℓ·cn(s_m)
+    u2 = κ̂'(½) = −2kℓ²·sn(s_m)·dn(s_m)
+    u3 = C     = ℓ²(2k² − 1)
+
+(d²(2k cn)/ds² = (2k² − 1)·2k cn − (2k cn)³/2, the Jacobi identities).  These
+three determine the shape up to similarity — κ̂(t) solves the ODE from
+(u1, u2) at t = ½ — and for nearly straight curves they enter the
+curve almost linearly (κ̂ ≈ u1 + u2 (t − ½) + u3 u2 (t − ½)³/6 + …: the
+linearized elastica).  The similarity is given by the midpoint γ(½), the
+tangent angle θ(½) there and the length L = S|ℓ|.  So
+
+    v = (u1, u2, u3, γ_x(½), γ_y(½), θ(½), L).
+
+v(p) is explicit; p(v) needs (k, s0, ℓ) from u, solved by Newton from the
+previous point (the chart is local: ℓ keeps its sign, s0 its period), the
+rest is explicit.  dp/dv is the inverse of the analytic dv/dp.
+"""
+
+import math
+
+import numpy as np
+
+from .elastica import Elastica
+from .elliptic import evaluate
+from .errors import ElasticaError
+
+
+def curvature_data(q, jacobian=True):
+    """u(q) = (κ̂(½), κ̂'(½), C) and (if asked) ∂u/∂(k, s0, ℓ) (module doc)."""
+    k, s0, ell = (float(x) for x in q)
+    ev = evaluate(np.array([s0 + 0.5 * ell]), k, want_dk=jacobian)
+    cn, sn, dn = float(ev.cn[0]), float(ev.sn[0]), float(ev.dn[0])
+    h = sn * dn                                  # −κ_ζ'/(2k)
+    u = np.array([2 * k * ell * cn, -2 * k * ell * ell * h, ell * ell * (2 * k * k - 1)])
+    if not jacobian:
+        return u, None
+    cn_k, sn_k, dn_k = float(ev.cn_k[0]), float(ev.sn_k[0]), float(ev.dn_k[0])
+    h_s = cn * (dn * dn - k * k * sn * sn)       # d(sn dn)/ds
+    h_k = sn_k * dn + sn * dn_k
+    J = np.array([
+        [2 * ell * (cn + k * cn_k), -2 * k * ell * h, 2 * k * cn - k * ell * h],
+        [-2 * ell * ell * (h + k * h_k), -2 * k * ell * ell * h_s,
+         -4 * k * ell * h - k * ell * ell * h_s],
+        [4 * k * ell * ell, 0.0, 2 * ell * (2 * k * k - 1)],
+    ])
+    return u, J
+
+
+#: Newton on u(q) = u* stops below this residual (relative to |u*|); the
+#: elliptic functions' own rounding (~1e-15 of their largest term) sets the floor
+DATA_TOL = 1e-14
+DATA_ACCEPT = 1e-12
+
+
+def shape_from_data(u, q_near, iterations=12):
+    """(k, s0, ℓ) with curvature_data = u, by damped Newton from q_near; None if it fails.
+
+    Newton stops at DATA_TOL or when a step no longer reduces the residual;
+    the answer is accepted if its residual is below DATA_ACCEPT (relative).
+    """
+    q = np.array(q_near, dtype=float)
+    target = np.asarray(u, dtype=float)
+    scale = 1.0 + float(np.abs(target).max())
+    try:
+        norm = float(np.abs(curvature_data(q, False)[0] - target).max())
+        for _ in range(iterations):
+            if norm <= DATA_TOL * scale:
+                break
+            r, J = curvature_data(q)
+            dq = np.linalg.solve(J, target - r)
+            step, improved = 1.0, False
+            # backtrack (keep k > 0 and ℓ's sign, reduce |r|) only while |r| is not yet
+            # acceptable; near the rounding floor a full step that fails ends Newton
+            tries = 1 if norm <= DATA_ACCEPT * scale else 6
+            for _ in range(tries):
+                trial = q + step * dq
+                if trial[0] > 0 and trial[2] * q[2] > 0:
+                    r_new = float(np.abs(curvature_data(trial, False)[0] - target).max())
+                    if r_new < norm:
+                        improved = True
+                        break
+                step *= 0.5
+            if not improved:
+                break
+            q, norm = trial, r_new
+        return q if norm <= DATA_ACCEPT * scale else None
+    except (np.linalg.LinAlgError, ElasticaError, ValueError):
+        return None
+
+
+class IntrinsicChart:
+    """p ↔ v for one polish run (module doc); p = (k, s0, ℓ, S, φ, x0, y0)."""
+
+    HALF = np.array([0.5])
+
+    def __init__(self, p):
+        self.q_first = self.q_last = np.asarray(p[:3], dtype=float)
+
+    def to_v(self, p):
+        el = Elastica(*p)
+        u = curvature_data(p[:3])[0]
+        g = el.points(self.HALF)[0]
+        th = float(el.tangent_angle(self.HALF)[0])
+        return np.concatenate([u, g, [th, el.S * abs(el.ell)]])
+
+    def dv_dp(self, p):
+        el = Elastica(*p)
+        D = np.zeros((7, 7))
+        D[:3, :3] = curvature_data(p[:3])[1]
+        D[3:5, :] = el.jacobian(self.HALF)[0]
+        D[5, :] = el.tangent_angle_jacobian(self.HALF)[0]
+        D[6, 2] = el.S * math.copysign(1.0, el.ell)
+        D[6, 3] = abs(el.ell)
+        return D
+
+    def to_p(self, v):
+        """p for chart point v, or None when no shape near the last one has these data."""
+        q = shape_from_data(v[:3], self.q_last)
+        if q is None:  # Newton from the last point failed: try from where the run began
+            q = shape_from_data(v[:3], self.q_first)
+        if q is None:
+            return None
+        k, s0, ell = q
+        S = v[6] / abs(ell)
+        if not (S > 0 and math.isfinite(S)):
+            return None
+        bare = Elastica(k, s0, ell, S, 0.0, 0.0, 0.0)
+        phi = v[5] - float(bare.tangent_angle(self.HALF)[0])
+        g = Elastica(k, s0, ell, S, phi, 0.0, 0.0).points(self.HALF)[0]
+        self.q_last = q
+        return np.array([k, s0, ell, S, phi, v[3] - g[0], v[4] - g[1]])
+
+
+class ChartedProblem:
+    """A :class:`.fit_polish.FootProblem` seen in intrinsic coordinates v."""
+
+    def __init__(self, prob, p):
+        self.prob = prob
+        self.chart = IntrinsicChart(p)
+        self._key = None
+
+    def _at(self, v):
+        key = tuple(v)
+        if key != self._key:
+            p = self.chart.to_p(np.asarray(v, dtype=float))
+            T = None
+            if p is not None:
+                try:
+                    D = self.chart.dv_dp(p)
+                    if np.linalg.cond(D) > 1e14:  # k = 0: s0 is no coordinate of u
+                        raise np.linalg.LinAlgError("singular chart")
+                    T = np.linalg.inv(D)  # dp/dv
+                except (np.linalg.LinAlgError, ElasticaError):
+                    p = None
+            self._key, self._val = key, (p, T)
+        return self._val
+
+    def to_p(self, v):
+        return self._at(v)[0]
+
+    def regular(self, v):
+        """True when v maps to parameters with an invertible chart Jacobian."""
+        p, T = self._at(v)
+        return p is not None and T is not None and bool(np.all(np.isfinite(T)))
+
+    def fun(self, v):
+        p, T = self._at(v)
+        if p is None:
+            return 1e300, np.zeros(7)
+        f, g = self.prob.fun(p)
+        return f, T.T @ g
+
+    def eq(self, v):
+        p, T = self._at(v)
+        n = self.prob.n_eq_of[self.prob.mode]
+        if p is None:
+            return np.full(n, 1e3), np.zeros((n, 7))
+        c, J = self.prob.eq(p)
+        return c, J @ T
+
+    def gauss_newton_hessian(self, v):
+        p, T = self._at(v)
+        return T.T @ self.prob.gauss_newton_hessian(p) @ T
