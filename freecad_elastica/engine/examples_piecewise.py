@@ -7,6 +7,10 @@
 * ``fig10_points()`` — a long wavy open curve with varying curvature and
   two inflections, like Brander et al.'s Fig. 10 (which prints no formula).
 * ``closed_points()`` — a smooth closed, non-symmetric, non-convex loop.
+* ``stadium_points()``, ``rounded_box_points()`` — closed loops of straights
+  and circular arcs (G1, curvature jumps), the stadium unevenly sampled;
+  ``circle_points()`` — a circle.  Their exact answers are lines and arcs
+  (the k = 0 and k = ∞ members of the family).
 
 Lengths are in mm; samples are uniform in the curve's own parameter, not
 in arc length.
@@ -62,3 +66,75 @@ def closed_points(n=400):
     pts = np.column_stack([r * np.cos(th), r * np.sin(th)])
     pts[-1] = pts[0]
     return pts
+
+
+def stadium_points(n=400, straight=100.0, radius=30.0, seed=5):
+    """A closed stadium: two straights of ``straight`` mm joined by semicircles of ``radius``.
+
+    Uneven sampling: the perimeter parameter is jittered (fixed ``seed``) so
+    the samples are not evenly spaced.  Last point = first.  Exact answer:
+    two lines and two half circles (curvature 0 and 1/radius), G1 but not G2.
+    """
+    n = int(n)
+    per = 2.0 * straight + 2.0 * math.pi * radius
+    rng = np.random.default_rng(seed)
+    u = np.linspace(0.0, 1.0, n)
+    u[1:-1] += rng.uniform(-0.4, 0.4, n - 2) / (n - 1)
+    s = per * u
+    pts = np.empty((n, 2))
+    half = straight / 2.0
+    arc = math.pi * radius
+    for i, si in enumerate(s % per):
+        if si < straight:                       # bottom straight, left to right
+            pts[i] = (-half + si, -radius)
+        elif si < straight + arc:               # right semicircle, counter-clockwise
+            a = (si - straight) / radius - 0.5 * math.pi
+            pts[i] = (half + radius * math.cos(a), radius * math.sin(a))
+        elif si < 2 * straight + arc:           # top straight, right to left
+            pts[i] = (half - (si - straight - arc), radius)
+        else:                                   # left semicircle
+            a = (si - 2 * straight - arc) / radius + 0.5 * math.pi
+            pts[i] = (-half + radius * math.cos(a), radius * math.sin(a))
+    pts[-1] = pts[0]
+    return pts
+
+
+def circle_points(n=300, radius=40.0):
+    """A closed circle of ``radius`` (exact answer: circular arcs); last point = first."""
+    th = np.linspace(0.0, 2.0 * math.pi, int(n))
+    pts = np.column_stack([radius * np.cos(th), radius * np.sin(th)])
+    pts[-1] = pts[0]
+    return pts
+
+
+
+def rounded_box_points(n=300, width=120.0, height=60.0, radius=15.0):
+    """A closed rounded rectangle (four straights, four quarter circles of ``radius``).
+
+    G1 everywhere, curvature jumps between 0 and 1/radius at eight points;
+    samples even in arc length, starting in the middle of the bottom edge;
+    last point = first.
+    """
+    a, b = width / 2.0 - radius, height / 2.0 - radius
+    per = 4.0 * (a + b) + 2.0 * math.pi * radius
+    s = np.linspace(0.0, per, int(n)) + a  # start mid-bottom
+    pts = np.array([_box_point(si, a, b, radius) for si in s % per])
+    pts[-1] = pts[0]
+    return pts
+
+
+def _box_point(s, a, b, r):
+    """Point at arc length ``s`` on the rounded box, from (−a, −b − r) counter-clockwise."""
+    q = 0.5 * math.pi * r
+    legs = ((2 * a, (-a, -b - r), (1.0, 0.0)), (q, (a, -b), -0.5 * math.pi),
+            (2 * b, (a + r, -b), (0.0, 1.0)), (q, (a, b), 0.0),
+            (2 * a, (a, b + r), (-1.0, 0.0)), (q, (-a, b), 0.5 * math.pi),
+            (2 * b, (-a - r, b), (0.0, -1.0)), (q, (-a, -b), math.pi))
+    for length, p, d in legs:
+        if s <= length:
+            if isinstance(d, tuple):  # straight from p along d
+                return (p[0] + s * d[0], p[1] + s * d[1])
+            ang = d + s / r  # quarter circle about centre p from angle d
+            return (p[0] + r * math.cos(ang), p[1] + r * math.sin(ang))
+        s -= length
+    return (-a, -b - r)

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from freecad_elastica.engine.errors import ElasticaError
-from freecad_elastica.engine.examples_piecewise import fig10_points
+from freecad_elastica.engine.examples_piecewise import closed_points, fig10_points
 from freecad_elastica.engine.piecewise import fit_piecewise
 from freecad_elastica.engine.piecewise import blade
 
@@ -51,6 +51,21 @@ def test_no_inflection_holds_on_every_piece_or_is_reported(fig10):
     assert res.converged or res.failed_pieces or "join" in res.message
 
 
+def test_no_inflection_is_met_on_a_curve_with_inflections(fig10):
+    # an inflection can always sit at a join (curvature 0 on both sides), so the
+    # limit is reachable: every piece keeps one curvature sign, and the fit converges
+    free = fit_piecewise(fig10, 1.0)
+    assert any(sign_changes_inside(curvatures(s.elastica)) for s in free.segments)
+    res = fit_piecewise(fig10, 1.0, no_inflection=True)
+    assert res.converged, res.message
+    assert res.max_distance <= 1.0
+    for seg in res.segments:
+        assert not sign_changes_inside(curvatures(seg.elastica), rel=1e-6)
+    ends = [np.asarray(s.elastica.points(np.array([0.0, 1.0]))) for s in res.segments]
+    for a, b in zip(ends, ends[1:]):
+        assert np.hypot(*(a[1] - b[0])) <= 1e-9
+
+
 def test_max_curvature_holds_on_every_piece(fig10):
     free = fit_piecewise(fig10, 1.0)
     peak = max(np.max(np.abs(curvatures(s.elastica))) for s in free.segments)
@@ -62,15 +77,35 @@ def test_max_curvature_holds_on_every_piece(fig10):
     assert res.converged == (not res.failed_pieces)
 
 
-@pytest.mark.xfail(reason="known bug, issue 5 stays open: with max_length=60 piece 0 of the "
-                          "Fig. 10 curve ends over 60 mm and the joint fit reports converged=False",
-                   strict=False)
+def dense_length(curve):
+    pts = np.asarray(curve.points(T))
+    return float(np.hypot(*np.diff(pts, axis=0).T).sum())
+
+
 def test_max_length_holds_on_every_piece(fig10):
     res = fit_piecewise(fig10, 1.0, max_length=60.0)
     assert res.converged, res.message
+    assert res.max_distance <= 1.0
     for seg in res.segments:
-        pts = np.asarray(seg.elastica.points(T))
-        assert np.hypot(*np.diff(pts, axis=0).T).sum() <= 60.0 * (1 + 1e-6)
+        assert dense_length(seg.elastica) <= 60.0 * (1 + 1e-6)
+    # the chain still covers the whole curve: lengths add up to about the input's
+    total = float(np.hypot(*np.diff(fig10, axis=0).T).sum())
+    assert sum(dense_length(s.elastica) for s in res.segments) == pytest.approx(total, rel=1e-2)
+    assert len(res.segments) >= math.ceil(total / 60.0)
+
+
+def test_max_length_on_a_closed_curve():
+    pts = closed_points(300)
+    total = float(np.hypot(*np.diff(pts, axis=0).T).sum())  # about 330 mm
+    res = fit_piecewise(pts, 0.5, max_length=45.0)
+    assert res.converged, res.message
+    assert res.max_distance <= 0.5
+    for seg in res.segments:
+        assert dense_length(seg.elastica) <= 45.0 * (1 + 1e-6)
+    assert len(res.segments) >= math.ceil(total / 45.0)
+    ends = [np.asarray(s.elastica.points(np.array([0.0, 1.0]))) for s in res.segments]
+    for a, b in zip(ends, ends[1:] + ends[:1]):  # joins, the seam too
+        assert np.hypot(*(a[1] - b[0])) <= 1e-9
 
 
 def test_unreachable_curvature_limit_names_the_piece(fig10):

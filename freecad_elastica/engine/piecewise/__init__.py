@@ -5,8 +5,10 @@ elastica pieces, joined with G0/G1/G2 continuity, within ``tolerance`` of
 the input, open or closed, optionally under blade limits; it returns a
 :class:`PiecewiseResult` with per-piece ``FitResult`` objects and a segment
 table for fabrication.  Modules: ``segmentation`` (where to cut),
-``joint_fit`` (the whole chain in one constrained fit), ``blade`` (limits),
-``table`` (CSV / JSON), ``geometry`` (distances, input tangents).
+``transitions`` (short G2 pieces where the curvature jumps), ``joint_fit``
+(the whole chain in one constrained fit; ``pieces`` its signed-k
+parameters), ``blade`` (limits), ``table`` (CSV / strict JSON),
+``geometry`` (distances, input tangents).
 """
 
 from .driver import fit_piecewise  # noqa: F401

@@ -25,8 +25,9 @@ from scipy.special import ellipk
 
 from . import pieces as pc
 
-#: curvature samples per piece used as inequality constraints in the joint fit
-GRID = np.linspace(0.0, 1.0, 17)
+#: curvature samples per piece used as inequality constraints in the joint fit, denser
+#: near the ends (Chebyshev points): a sign change just inside an end is caught too
+GRID = 0.5 * (1.0 - np.cos(np.linspace(0.0, math.pi, 25)))
 
 
 @dataclasses.dataclass
@@ -64,6 +65,21 @@ def has_inflection(piece):
     # odd multiples (2j+1)K inside (lo + eps, hi - eps)
     j = math.floor(((lo + eps) / K - 1.0) / 2.0) + 1
     return (2 * j + 1) * K < hi - eps
+
+
+def inflection_parameter(piece):
+    """t in (0, 1) of the first sign change of the curvature inside ``piece``, or None.
+
+    κ = (2k/S)·cn(s) (2.4) is zero at the odd multiples of K(k) (0 < k < 1).
+    """
+    if not has_inflection(piece):
+        return None
+    lo, hi = _interval(piece)
+    eps = 1e-9 * (hi - lo)
+    K = float(ellipk(float(piece.k) ** 2))
+    j = math.floor(((lo + eps) / K - 1.0) / 2.0) + 1
+    s = (2 * j + 1) * K
+    return float((s - piece.s0) / piece.ell)
 
 
 def max_abs_curvature(piece):

@@ -19,7 +19,13 @@ Pipeline:
    came out worse than its start, the start chain made exactly continuous
    (Newton projection onto the join constraints) is kept instead.  While
    the deviation exceeds the tolerance, the worst piece is split in the
-   middle and step 4 is repeated, up to ``max_segments``.
+   middle and step 4 is repeated, up to ``max_segments``.  Then, likewise,
+   a piece longer than ``max_length`` is split in the middle and a piece
+   with an inflection inside (``no_inflection``) at its inflection point
+   (any sub-arc of an elastica is one, so these limits can always be met;
+   the joint fit keeps them as inequalities so that it does not undo the
+   split).  ``max_curvature`` is not mended by splitting; a piece that
+   misses it is reported.
 
 Decisions: G2 needs equal curvature where the single fits know nothing of
 it, so its segmentation margin is smaller (``MARGIN``).  ``hold_ends`` does
@@ -36,7 +42,7 @@ import numpy as np
 
 from ..errors import ElasticaError
 from ..inputs import chord_arclength, clean_points, is_closed
-from . import blade, segmentation
+from . import blade, segmentation, transitions
 from .geometry import assign_to_chain, local_frame, polyline_distance
 from .joint_fit import Ends, joint_fit
 from .result import assemble
@@ -46,6 +52,8 @@ WORK_POINTS = 300
 #: part of the tolerance a single piece may use in the segmentation
 MARGIN = {"G0": 0.8, "G1": 0.8, "G2": 0.55}
 CONTINUITIES = ("G0", "G1", "G2")
+#: join residual (normalized units) below which a chain counts as continuous
+JOIN_TOL = 1e-9
 
 
 def _positive(name, value):
@@ -151,6 +159,8 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                                 min_pieces=2 if closed else 1)
     cands = segmentation.merge(fitter, cands, closed=closed)
     cands = segmentation.balance(fitter, cands)
+    if continuity == "G2":
+        cands = transitions.insert(cands, fitter, tol_n, closed)
     greedy_count = len(cands)
     bisection_count = None
     if compare_bisection:
@@ -175,21 +185,72 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                               ends=ends, limits=limits_n, scale=tol_n, rounds=0,
                               owner=_owner(cands, work, len(data_pts), closed))
             dev2, owner2, dist2 = _deviations(plain.pieces, data_pts, closed)
-            if np.max(dev2) < np.max(dev):
+            # ... but only a chain that is continuous (the projection can fail for G2)
+            if np.max(dev2) < np.max(dev) and (plain.violation < JOIN_TOL
+                                                 or plain.violation <= outcome.violation):
                 outcome, dev, owner, dist = plain, dev2, owner2, dist2
-        worst = int(np.argmax(dev))
-        if dev[worst] <= tol_n or len(cands) >= max_segments:
+        split = _next_split(outcome.pieces, cands, dev, tol_n, limits_n, fitter)
+        if split is None or len(cands) >= max_segments:
             break
+        worst, k = split
         c = cands[worst]
-        if c.j - c.i < 2 * segmentation.MIN_SPAN:
-            break
-        k = (c.i + c.j) // 2
         cands[worst:worst + 1] = [fitter(c.i, k), fitter(k, c.j)]
 
     return assemble(outcome, cands, data_pts, owner, dist, dev, closed=closed,
                     continuity=continuity, limits=limits, tolerance=tol, centre=centre,
                     scale=L, greedy_count=greedy_count, bisection_count=bisection_count,
                     fits=fitter.fits, hold_ends=hold_ends and not closed)
+
+
+def _next_split(pieces, cands, dev, tol_n, limits_n, fitter):
+    """(piece, working index) of the next split, or None when nothing splitting can mend.
+
+    First the piece furthest outside the tolerance, split in the middle
+    (§5).  Then the blade limits that splitting always mends, because every
+    sub-arc of an elastica is an elastica: a piece longer than
+    ``max_length`` is cut in the middle, a piece with an inflection inside
+    at its (first) inflection point, which then becomes a join with
+    curvature 0 on both sides.  (A too large curvature is not mended by
+    cutting; it is reported.)  Pieces shorter than two ``MIN_SPAN`` are
+    not cut; for the tolerance their longer neighbour is cut instead.
+    """
+    def cut(i, t):
+        c = cands[i]
+        lo, hi = c.i + segmentation.MIN_SPAN, c.j - segmentation.MIN_SPAN
+        if hi < lo:
+            return None
+        if t is None:
+            return i, (c.i + c.j) // 2
+        p = np.asarray(pieces[i].points(np.array([t])))[0]
+        span = fitter.span_points(c.i, c.j)
+        k = c.i + int(np.argmin(np.hypot(*(span - p).T)))
+        return i, min(max(k, lo), hi)
+
+    m = len(cands)
+    for i in np.argsort(-dev):
+        if dev[i] <= tol_n:
+            break
+        # a piece too short to cut is often the victim of a long neighbour that
+        # reaches past a change of the curve: then that neighbour is cut
+        near = [j % m for j in (i - 1, i + 1) if fitter.closed or 0 <= j < m]
+        near.sort(key=lambda j: cands[j].i - cands[j].j)
+        for j in [int(i)] + near:
+            found = cut(j, None)
+            if found:
+                return found
+    for i, piece in enumerate(pieces):
+        if limits_n.max_length is not None and \
+                float(piece.length) > limits_n.max_length * (1 + 1e-9):
+            found = cut(i, None)
+            if found:
+                return found
+        if limits_n.no_inflection:
+            t = blade.inflection_parameter(piece)
+            if t is not None:
+                found = cut(i, t)
+                if found:
+                    return found
+    return None
 
 
 def _owner(cands, work, n_data, closed):
