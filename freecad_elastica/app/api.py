@@ -153,14 +153,20 @@ def _source_of(source, subnames):
     return source, subnames
 
 
-def make_fit(source, subnames=(), name="ElasticaFit", **options):
+def make_fit(source, subnames=(), name="ElasticaFit", mode="single", **options):
     """Create the parametric ``ElasticaFit`` for ``source`` and return it.
 
     ``source`` is a sketch, a document object with ``subnames`` (edge names),
     or an ``(object, [edge names])`` pair.  The fit is made (and any error
     raised) before the object is added; it recomputes whenever the source
     changes.  A view provider is attached only when the GUI is up.
+    ``mode="piecewise"`` makes it a chain of elastica, with the options of
+    :func:`make_piecewise_fit`.
     """
+    if mode == "piecewise":
+        return make_piecewise_fit(source, subnames, name, **options)
+    if mode != "single":
+        raise FitInputError("mode must be 'single' or 'piecewise'; got %r" % (mode,))
     source, subnames = _source_of(source, subnames)
     opts = fitting.options(**options)
     fit = fit_planar_selection(source, subnames, opts)

@@ -108,9 +108,23 @@ def shape_comb(shape, teeth=64, scale=0.0):
     return edges_comb([(edge, False)], shape.Placement, teeth, scale)
 
 
+def pieces_comb(pieces, teeth=64, scale=0.0):
+    """One comb along a chain of continuous elastica, teeth shared by length."""
+    total = float(sum(el.length for el in pieces))
+    pts, ang, kap = [], [], []
+    for el in pieces:
+        t = np.linspace(0.0, 1.0, max(2, int(round(teeth * el.length / total))))
+        pts.append(np.asarray(el.points(t), float))
+        ang.append(np.asarray(el.tangent_angle(t), float).reshape(-1))
+        kap.append(np.asarray(el.curvature(t), float).reshape(-1))
+    return build(np.vstack(pts), np.concatenate(ang), np.concatenate(kap), total, scale)
+
+
 def fit_comb(fit, teeth=64, scale=0.0):
-    """Comb of a PlanarFit in its plane: the engine's exact curvature for a
-    continuous elastica, the B-spline's for anything else."""
+    """Comb of a PlanarFit (or PlanarPiecewise) in its plane: the engine's exact
+    curvature for continuous elastica, the B-spline's for anything else."""
+    if hasattr(fit, "pieces"):
+        return pieces_comb(fit.pieces, teeth, scale)
     el = fit.result.elastica
     if getattr(el, "kind", "") != "discrete" and callable(getattr(el, "curvature", None)) \
             and callable(getattr(el, "tangent_angle", None)):

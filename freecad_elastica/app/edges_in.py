@@ -25,6 +25,9 @@ PLANE_TOL = 1e-5
 PLANE_RTOL = 1e-7
 #: fewest and most samples a user may ask for
 MIN_SAMPLES = 8
+#: why a single fit refuses a closed curve (piecewise_input recognises "closed" in it)
+CLOSED_MESSAGE = ("the curve is closed: a single elastica cannot close up; select an open chain "
+                  "of edges, or fit it piecewise (Mode piecewise, Fit Piecewise Elastica)")
 MAX_SAMPLES = 20000
 
 
@@ -144,8 +147,7 @@ def chain_edges(edges):
         if start:
             break
     if start is None or (len(edges) == 1 and (ends[0][0] - ends[0][1]).Length <= tol):
-        raise FitInputError(
-            "the curve is closed: a single elastica cannot close up; select an open chain of edges")
+        raise FitInputError(CLOSED_MESSAGE)
     i, side = start
     chain = [(edges[i], side == 1)]
     remaining.discard(i)
@@ -163,8 +165,7 @@ def chain_edges(edges):
         remaining.discard(i)
         tip = ends[i][1 - side]
     if (tip - (ends[start[0]][start[1]])).Length <= tol:
-        raise FitInputError(
-            "the curve is closed: a single elastica cannot close up; select an open chain of edges")
+        raise FitInputError(CLOSED_MESSAGE)
     return chain
 
 

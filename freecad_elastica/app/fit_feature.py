@@ -12,17 +12,30 @@ x0, y0, h, phi, z, q, k; the others are 0.  ``k`` = -1 marks a
 circular arc (k = inf, ``Kind`` = "arc"); after a failed fit ``Kind`` is
 "failed", ``Status`` holds the reason, the numbers are 0 and the Shape is
 empty — never inf or NaN.
+
+``Mode`` "piecewise" fits a chain of elastica instead (issue 5: open chains
+and closed loops, G0/G1/G2 joins, blade limits): the Shape is one wire of
+B-splines, one per piece, ``Kind`` is "piecewise", the seven single-fit
+parameters are 0 and the piecewise results (``Pieces``, ``MaxDistance``,
+``SegmentTable``, ...) are filled; in single mode those are cleared.  The
+recompute is the one ``ElasticaPiecewise`` runs (piecewise_mode).
 """
 
 import FreeCAD as App
 import Part
 
-from . import edges_in, fitting
+from . import edges_in, fitting, piecewise_mode
+from .errors import FitInputError
+
+MODES = ("single", "piecewise")
 
 #: (type, name, group, tooltip) of the inputs
 INPUTS = (
     ("App::PropertyLinkSub", "Source", "Elastica",
      "Sketch or shape to fit, with the edges used (none = every edge of a sketch)"),
+    ("App::PropertyEnumeration", "Mode", "Elastica",
+     "single: one elastica; piecewise: a chain of elastica joined G0/G1/G2 within "
+     "FitTolerance (open chains and closed loops)"),
     ("App::PropertyEnumeration", "Model", "Elastica",
      "continuous elastica (Brander et al.) or discrete elastica (Graiff Zurita-Kajiwara)"),
     ("App::PropertyBool", "FixEndpoints", "Elastica", "The elastica passes through the source's end points"),
@@ -31,11 +44,33 @@ INPUTS = (
     ("App::PropertyInteger", "Segments", "Elastica", "Discrete model: number of segments (0 = automatic)"),
     ("App::PropertyInteger", "MaxIterations", "Elastica", "Iteration limit of the optimiser (0 = default)"),
     ("App::PropertyFloat", "Tolerance", "Elastica",
-     "Largest distance (mm) of the B-spline Shape from the exact elastica"),
+     "Largest distance (mm) of the B-spline Shape (of each piece) from the exact elastica"),
 )
+#: the piecewise mode's inputs (Samples and Tolerance are shared with the single mode)
+PIECEWISE = piecewise_mode.PiecewiseProperties((
+    ("App::PropertyFloat", "FitTolerance",
+     "Piecewise: largest distance (mm) of the chain from the source", "tolerance"),
+    ("App::PropertyEnumeration", "Continuity",
+     "Piecewise: G0 shared points, G1 and tangents, G2 and curvature", "continuity"),
+    ("App::PropertyBool", "HoldEnds",
+     "Piecewise: an open chain keeps the source's end points and tangents", "hold_ends"),
+    ("App::PropertyBool", "NoInflection",
+     "Piecewise blade limit: no piece may change its bending side", "no_inflection"),
+    ("App::PropertyFloat", "MaxCurvature",
+     "Piecewise blade limit: largest |curvature| (1/mm), 0 = none", "max_curvature"),
+    ("App::PropertyFloat", "MaxLength", "Piecewise blade limit: longest piece (mm), 0 = none",
+     "max_length"),
+    ("App::PropertyInteger", "MaxSegments", "Piecewise: most pieces the fit may use",
+     "max_segments"),
+    ("App::PropertyInteger", "Samples", "Points sampled by arc length along the source",
+     "samples"),
+    ("App::PropertyFloat", "Tolerance",
+     "Largest distance (mm) of each piece's B-spline from its elastica", "spline_tolerance"),
+))
 #: (type, name, tooltip) of the read-only results
 RESULTS = (
-    ("App::PropertyString", "Kind", "elastica, line, arc (k stored as -1), discrete, or failed"),
+    ("App::PropertyString", "Kind",
+     "elastica, line, arc (k stored as -1), discrete, piecewise, or failed"),
     ("App::PropertyFloat", "k", "Elliptic modulus k (-1 for a circular arc)"),
     ("App::PropertyFloat", "s0", "Start of the parameter interval on the basic elastica"),
     ("App::PropertyFloat", "ell", "Length of the parameter interval"),
@@ -72,12 +107,16 @@ def ensure_properties(obj):
             if name == "Model":
                 obj.Model = list(fitting.MODELS)
                 obj.Model = defaults["model"]
+            elif name == "Mode":
+                obj.Mode = list(MODES)
+                obj.Mode = "single"
             elif name in OPTION_OF:
                 setattr(obj, name, defaults[OPTION_OF[name]])
     for typ, name, tip in RESULTS:
         if name not in obj.PropertiesList:
             obj.addProperty(typ, name, "Result", tip)
         obj.setEditorMode(name, 1)  # read-only in the property editor
+    PIECEWISE.ensure(obj)
 
 
 def options_of(obj, **extra):
@@ -94,32 +133,71 @@ def set_options(obj, opts):
             setattr(obj, prop, opts[opt])
 
 
-def _write_results(obj, values):
-    for _, name, _ in RESULTS:
-        if name in values and getattr(obj, name) != values[name]:
-            setattr(obj, name, values[name])
+def _zeros(results):
+    return {name: (0 if typ.endswith("Integer") else False if typ.endswith("Bool") else 0.0)
+            for typ, name, _ in results if not typ.endswith("String")}
 
 
 class ElasticaFit:
-    """Proxy: fits the linked source on every recompute."""
+    """Proxy: fits the linked source on every recompute, in its ``Mode``."""
+
+    #: the piecewise options' property names (ElasticaPiecewise has its own)
+    piecewise = PIECEWISE
 
     def __init__(self, obj):
         obj.Proxy = self
-        ensure_properties(obj)
+        self.ensure_properties(obj)
         self.fit = None
         self.cache = None
 
-    def onDocumentRestored(self, obj):
+    def ensure_properties(self, obj):
         ensure_properties(obj)
+
+    def onDocumentRestored(self, obj):
+        self.ensure_properties(obj)
         self.fit = None
         self.cache = None
+
+    def mode(self, obj):
+        return obj.Mode
+
+    def execute(self, obj):
+        if self.mode(obj) == "piecewise":
+            self.execute_piecewise(obj)
+        else:
+            self.execute_single(obj)
+
+    def adopt_pieces(self, obj, fit):
+        """Take a finished PlanarPiecewise (from a panel or the console API) as the fit
+        of ``obj``'s current options: the next recompute shows it without refitting."""
+        self.fit = self.last_pieces = piecewise_mode.adopt(fit, obj, self.piecewise)
+
+    def execute_piecewise(self, obj):
+        """Fit a chain of elastica (see piecewise_mode); reuse the last or the stored fit."""
+        try:
+            if getattr(obj, "Model", "continuous") != "continuous":
+                raise FitInputError("the piecewise mode fits continuous elastica only: "
+                                    "set Model to continuous")
+            fit = piecewise_mode.current_fit(getattr(self, "last_pieces", None), obj,
+                                             self.piecewise)
+        except ValueError as exc:  # FitInputError and the engine's ElasticaError
+            self.fail(obj, str(exc))
+            return
+        self.fit = self.last_pieces = fit  # kept across a switch to single mode and back
+        obj.Shape = fit.global_shape()
+        obj.Placement = fit.placement
+        values = _zeros(RESULTS)
+        values.update(Kind="piecewise", FitDistance=float(fit.result.max_distance),
+                      Length=float(sum(el.length for el in fit.pieces)))
+        values.update(piecewise_mode.result_values(fit))
+        piecewise_mode.write_values(obj, values)
 
     def inputs_key(self, obj, curve, opts):
         """What a fit depends on; a cached fit is reused only for equal keys."""
         return (tuple(map(tuple, curve.points.round(12))), tuple(sorted(opts.items())),
                 tuple(curve.placement.toMatrix().A))
 
-    def execute(self, obj):
+    def execute_single(self, obj):
         try:
             source, subs = self.source(obj)
             opts = options_of(obj)
@@ -138,9 +216,10 @@ class ElasticaFit:
         shape.Placement = fit.placement
         obj.Shape = shape
         obj.Placement = fit.placement  # Part::Feature keeps its own placement otherwise
-        values = fit.values()
+        values = dict(piecewise_mode.CLEARED)
+        values.update(fit.values())
         values["Status"] = "ok" + (": " + values["Message"] if values.get("Message") else "")
-        _write_results(obj, values)
+        piecewise_mode.write_values(obj, values)
 
     def source(self, obj):
         link = obj.Source
@@ -152,10 +231,10 @@ class ElasticaFit:
         """Record a failed fit: empty shape, zero numbers, the reason in Status."""
         self.fit = None
         obj.Shape = Part.Shape()
-        zeros = {name: (0 if typ.endswith("Integer") else False if typ.endswith("Bool") else 0.0)
-                 for typ, name, _ in RESULTS if not typ.endswith("String")}
-        zeros.update(Kind="failed", Status="failed: " + message)
-        _write_results(obj, zeros)
+        values = _zeros(RESULTS)
+        values.update(piecewise_mode.CLEARED)
+        values.update(Kind="failed", Status="failed: " + message)
+        piecewise_mode.write_values(obj, values)
         App.Console.PrintError("%s: %s\n" % (obj.Label, message))
 
     # state lives in properties: nothing to serialise (both spellings, 0.20 and 1.0)

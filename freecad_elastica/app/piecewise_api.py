@@ -59,13 +59,15 @@ def write_piecewise_sketch(doc, fit, name="ElasticaPiecewiseSketch"):
     return sketch
 
 
-def make_piecewise_fit(source, subnames=(), name="ElasticaPiecewise", **options):
-    """Create the parametric ``ElasticaPiecewise`` for ``source`` and return it.
+def make_piecewise_fit(source, subnames=(), name="ElasticaFit", **options):
+    """Create the parametric ``ElasticaFit`` in piecewise mode for ``source``; return it.
 
     ``source`` is a sketch, a document object with ``subnames`` (edge
     names), or an ``(object, [edge names])`` pair.  The fit runs (and any
     error is raised) before the object is added; it refits whenever the
-    source or an option changes.
+    source or an option changes.  The options land on the feature's
+    properties: ``tolerance`` on ``FitTolerance``, ``spline_tolerance`` on
+    ``Tolerance``, the others on their namesakes (``Continuity``, ...).
     """
     from .api import _source_of
     source, subnames = _source_of(source, subnames)
@@ -74,23 +76,23 @@ def make_piecewise_fit(source, subnames=(), name="ElasticaPiecewise", **options)
     return add_piecewise_feature(source, subnames, fit, name)
 
 
-def add_piecewise_feature(source, subnames, fit, name="ElasticaPiecewise"):
-    """Add an ElasticaPiecewise for a finished PlanarPiecewise (no second engine run)."""
-    from . import piecewise_feature
+def add_piecewise_feature(source, subnames, fit, name="ElasticaFit"):
+    """Add an ElasticaFit (Mode piecewise) for a finished PlanarPiecewise (no second
+    engine run)."""
+    from . import fit_feature
     from .api import document_change
     doc = source.Document
     with document_change(doc, "Fit Piecewise Elastica"):
         obj = doc.addObject("Part::FeaturePython", name)
-        proxy = piecewise_feature.ElasticaPiecewise(obj)
+        proxy = fit_feature.ElasticaFit(obj)
         obj.Label = "%s_pieces" % source.Label
         obj.Source = (source, list(subnames))
-        piecewise_feature.set_options(obj, fit.options)
-        fit.key = piecewise_feature.inputs_key(fit.sampled, piecewise_feature.options_of(obj))
-        fit.table_json = piecewise_fit.table_json(fit.result.table)
-        proxy.fit = fit
+        obj.Mode = "piecewise"
+        proxy.piecewise.set_options(obj, fit.options)
+        proxy.adopt_pieces(obj, fit)
         if App.GuiUp:
-            from ..gui import piecewise_view
-            piecewise_view.ViewProviderElasticaPiecewise(obj.ViewObject)
+            from ..gui import view_provider
+            view_provider.ViewProviderElasticaFit(obj.ViewObject)
         obj.recompute()
         if obj.Status.startswith("failed"):
             raise FitInputError(obj.Status)
@@ -98,8 +100,8 @@ def add_piecewise_feature(source, subnames, fit, name="ElasticaPiecewise"):
 
 
 def segment_table(source):
-    """The engine's SegmentTable of a PlanarPiecewise, a PiecewiseResult or an
-    ElasticaPiecewise feature."""
+    """The engine's SegmentTable of a PlanarPiecewise, a PiecewiseResult, or a
+    feature in piecewise mode (ElasticaFit, ElasticaPiecewise)."""
     from ..engine.piecewise import SegmentTable
     result = getattr(source, "result", source)
     table = getattr(result, "table", None)

@@ -11,3 +11,4 @@ from .test_feature import TestElasticaFit  # noqa: F401
 from .test_bad_input import TestDocumentUntouched  # noqa: F401
 from .test_comb import TestComb, TestFitComb  # noqa: F401
 from .test_fit_output import TestPartEdgeToSketch  # noqa: F401
+from .test_fit_piecewise_mode import TestModeMigrationAndRefusals  # noqa: F401

@@ -9,6 +9,7 @@ the elastica.
 import math
 import os
 import sys
+import tempfile
 import unittest
 
 import numpy as np
@@ -35,6 +36,15 @@ class DocTestCase(unittest.TestCase):
 
     def tearDown(self):
         App.closeDocument(self.doc.Name)
+
+    def reopen(self, obj, filename="reopened.FCStd"):
+        """Save the document, close it, open it again; return ``obj`` as reopened."""
+        path = os.path.join(tempfile.mkdtemp(), filename)
+        name = obj.Name
+        self.doc.saveAs(path)
+        App.closeDocument(self.doc.Name)
+        self.doc = App.openDocument(path)
+        return self.doc.getObject(name)
 
 
 def bezier_bspline(poles2, z=0.0):

@@ -1,6 +1,7 @@
 """Curvature combs: tooth length = scale × curvature, on the convex side."""
 
 import math
+import unittest
 
 import numpy as np
 
@@ -80,3 +81,21 @@ class TestFitComb(DocTestCase):
         d = el.points(t + 1e-6) - el.points(t)
         cosines = ((c.tips - c.bases) * d).sum(axis=1)
         self.assertLess(np.abs(cosines).max(), 1e-6)
+
+
+class TestPiecesComb(unittest.TestCase):
+    def test_chain_of_two_arcs(self):
+        """The comb of a piecewise fit runs along every piece with its own curvature:
+        two arcs of radius 40 (left) and 30 (right), teeth 100 mm per 1/mm."""
+        from freecad_elastica.engine.circular_arc import CircularArc
+        arcs = [CircularArc.through((0.0, 0.0), 0.0, 1 / 40, 20 * math.pi),
+                CircularArc.through((40.0, 40.0), math.pi / 2, -1 / 30, 15 * math.pi)]
+        c = comb.pieces_comb(arcs, teeth=35, scale=100.0)
+        left = c.curvature > 0
+        self.assertEqual((int(left.sum()), int((~left).sum())), (20, 15))  # teeth by length
+        np.testing.assert_allclose(c.curvature[left], 1 / 40, rtol=1e-9)
+        np.testing.assert_allclose(c.curvature[~left], -1 / 30, rtol=1e-9)
+        # teeth stand outside each arc: centre (0, 40), radius 40; centre (70, 40), radius 30
+        np.testing.assert_allclose(np.hypot(*(c.tips[left] - [0, 40]).T), 40 + 2.5, atol=1e-9)
+        np.testing.assert_allclose(np.hypot(*(c.tips[~left] - [70, 40]).T), 30 + 100 / 30,
+                                   atol=1e-9)

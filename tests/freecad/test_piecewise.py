@@ -157,6 +157,18 @@ class TestPiecewiseSketch(DocTestCase, PiecewiseChecks):
         self.assertEqual(sketch_state(sk), before)
 
 
+def legacy_piecewise(sketch, **options):
+    """An ElasticaPiecewise, the piecewise feature older documents hold (new ones
+    are ElasticaFit in piecewise mode), made as those documents made it."""
+    from freecad_elastica.app import piecewise_feature
+    obj = sketch.Document.addObject("Part::FeaturePython", "ElasticaPiecewise")
+    piecewise_feature.ElasticaPiecewise(obj)
+    obj.Source = (sketch, [])
+    piecewise_feature.set_options(obj, piecewise_fit.options(**options))
+    sketch.Document.recompute()
+    return obj
+
+
 class TestElasticaPiecewiseFeature(DocTestCase, PiecewiseChecks):
     def shape_checks(self, feat, result):
         edges = feat.Shape.Edges
@@ -169,10 +181,12 @@ class TestElasticaPiecewiseFeature(DocTestCase, PiecewiseChecks):
         sk = s_arcs_sketch(self.doc)
         spy = Spy()
         with spy.patch():
-            feat = freecad_elastica.make_piecewise_fit(sk, tolerance=0.05, samples=60)
-        self.assertEqual(len(spy.results), 1)  # the feature reuses the command's fit
+            feat = legacy_piecewise(sk, tolerance=0.05, samples=60)
+        self.assertEqual(len(spy.results), 1)
         result = spy.results[0]
         self.assertEqual(feat.Proxy.__class__.__name__, "ElasticaPiecewise")
+        self.assertEqual((feat.Tolerance, feat.SplineTolerance), (0.05, 1e-3))  # its own names
+        self.assertNotIn("Mode", feat.PropertiesList)
         self.assertTrue(feat.Status.startswith("ok"), feat.Status)
         self.assertEqual(feat.Pieces, len(result.segments))
         self.shape_checks(feat, result)
