@@ -151,3 +151,18 @@ def test_free_ends_still_within_tolerance():
     curves = [seg.elastica for seg in res.segments]
     assert res.converged, res.message
     assert_within(curves, pts, 1.0)
+
+
+def test_chart_inverse_matches_a_general_inverse():
+    # the block inverse of the midpoint chart's derivative against numpy's LU inverse,
+    # on the known chain's pieces and a circular arc (k fixed: a masked parameter)
+    from freecad_elastica.engine import CircularArc
+    from freecad_elastica.engine.piecewise import chart, pieces
+
+    curves = list(three_elastica_chain())
+    curves.append(CircularArc.through((1.0, -2.0), 0.3, 1.0 / 30.0, 40.0))
+    for curve in curves:
+        _, D = chart.to_chart(curve, pieces.free_mask(curve))
+        inv = chart.inverse(D)
+        assert np.allclose(inv, np.linalg.inv(D), rtol=1e-10, atol=1e-12)
+        assert np.allclose(inv @ D, np.eye(7), atol=1e-12)

@@ -15,6 +15,8 @@ dx/dy is its inverse.  Gauss–Newton steps are taken in y and mapped back
 through x(y), which is what straightens the valleys.
 """
 
+import math
+
 import numpy as np
 
 from . import pieces as pc
@@ -52,6 +54,34 @@ def from_chart(template, y):
     return pc.rebuild(template, x)
 
 
+def inverse(D):
+    """dx/dy = D⁻¹ by blocks, without a LAPACK call per piece and evaluation.
+
+    D = [[A, 0], [B, C]]: y₀..y₃ (k, s_m, ℓ, S) depend on k, s0, ℓ, S only,
+    with A = I + ½·e₁e₂ᵀ, so A⁻¹ = I − ½·e₁e₂ᵀ; C is the 3×3 block of
+    (ψ, c) in (φ, x0, y0), inverted by its adjugate (columns: cross
+    products of its rows).  Then D⁻¹ = [[A⁻¹, 0], [−C⁻¹·B·A⁻¹, C⁻¹]].
+    (numpy's 7×7 inverse takes ~40 µs alone, but cProfile measured ~6 ms
+    per call inside the fit on the loaded 2-core machine, presumably
+    LAPACK's threads contending; this one is plain arithmetic.)
+    """
+    A_inv = np.eye(4)
+    A_inv[1, 2] = -D[1, 2]
+    (a, b, c), (d, e, f), (g, h, i) = D[4:, 4:].tolist()
+    adj = np.array([[e * i - f * h, c * h - b * i, b * f - c * e],
+                    [f * g - d * i, a * i - c * g, c * d - a * f],
+                    [d * h - e * g, b * g - a * h, a * e - b * d]])
+    det = a * adj[0, 0] + b * adj[1, 0] + c * adj[2, 0]
+    if not (math.isfinite(det) and abs(det) > 1e-300):
+        raise ArithmeticError("singular chart derivative")
+    C_inv = adj / det
+    out = np.zeros((7, 7))
+    out[:4, :4] = A_inv
+    out[4:, 4:] = C_inv
+    out[4:, :4] = -np.dot(C_inv, np.dot(D[4:, :4], A_inv))
+    return out
+
+
 class ChartedProblem:
     """Residuals and constraints of the chain as functions of all pieces' y.
 
@@ -72,7 +102,7 @@ class ChartedProblem:
                 piece = from_chart(tmpl, y[7 * i:7 * i + 7])
                 _, D = to_chart(piece, self.chain.masks[i])
                 parts.append(pc.params_of(piece))
-                blocks.append(np.linalg.inv(D))
+                blocks.append(inverse(D))
             self._last = (key, np.concatenate(parts), blocks)
         return self._last[1], self._last[2]
 
