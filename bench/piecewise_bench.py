@@ -1,11 +1,17 @@
 """Time and piece count of ``fit_piecewise`` on 1,000- and 10,000-point inputs.
 
-Run:  /usr/bin/python3 bench/piecewise_bench.py [--repeat 3]
+Run:  PYTHONPATH=. /usr/bin/python3 bench/piecewise_bench.py [--repeat 3] [--no-baseline]
 
 Prints one table row per (curve, points, continuity, tolerance): the median
-wall time over the repeats, the pieces found, the pieces §5's plain
-bisection needs, the single-piece fits the search made and the maximum
-deviation reached.  No assertions: speed is measured, not tested.
+wall and CPU time over the repeats (CPU time is the fairer number on a
+shared machine), the pieces found, the pieces §5's plain bisection needs,
+the single-piece fits the search made and the maximum deviation reached.
+The baseline is the same call with the earlier span search
+(``segmentation.LEGACY``: every span at a breakpoint refitted cold by the
+multi-start fitter until one passes, the whole rest probed first, 20
+Gauss–Newton iterations on all span samples), run ``--baseline-repeat``
+times in this process; ``ratio`` is median time / baseline median time.
+No assertions: speed is measured, not tested.
 """
 
 import argparse
@@ -17,7 +23,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from freecad_elastica.engine.examples_piecewise import closed_points, fig10_points  # noqa: E402
-from freecad_elastica.engine.piecewise import fit_piecewise  # noqa: E402
+from freecad_elastica.engine.piecewise import fit_piecewise, segmentation  # noqa: E402
 
 CASES = [
     ("fig10", fig10_points, "G1", 1.0),
@@ -26,27 +32,53 @@ CASES = [
 ]
 
 
+def timed(pts, tol, cont, repeat, search):
+    """(median wall s, median CPU s, last result) of ``repeat`` runs with ``search`` settings."""
+    saved = segmentation.SEARCH
+    segmentation.SEARCH = search
+    try:
+        wall, cpu, res = [], [], None
+        for _ in range(repeat):
+            t0, c0 = time.perf_counter(), time.process_time()
+            res = fit_piecewise(pts, tol, continuity=cont)
+            wall.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
+    finally:
+        segmentation.SEARCH = saved
+    return statistics.median(wall), statistics.median(cpu), res
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--baseline-repeat", type=int, default=1)
+    ap.add_argument("--no-baseline", action="store_true", help="skip the LEGACY search run")
     ap.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000])
     args = ap.parse_args(argv)
-    head = "%-7s %6s %4s %6s %9s %6s %9s %6s %11s" % (
-        "curve", "points", "cont", "tol", "median_s", "pieces", "bisection", "fits", "max_dev")
+    print("repeats: %d (baseline %s)" % (args.repeat,
+                                          "skipped" if args.no_baseline else args.baseline_repeat))
+    head = "%-7s %6s %4s %5s %8s %7s %6s %9s %5s %9s | %8s %7s %6s %6s" % (
+        "curve", "points", "cont", "tol", "median_s", "cpu_s", "pieces", "bisection", "fits",
+        "max_dev", "base_s", "base_cpu", "pieces", "ratio")
     print(head)
     print("-" * len(head))
     for name, make, cont, tol in CASES:
         for n in args.sizes:
             pts = make(n)
-            times, res = [], None
-            for _ in range(args.repeat):
-                t0 = time.perf_counter()
-                res = fit_piecewise(pts, tol, continuity=cont)
-                times.append(time.perf_counter() - t0)
-            print("%-7s %6d %4s %6.2f %9.2f %6d %9s %6d %11.3g%s" % (
-                name, n, cont, tol, statistics.median(times), len(res.segments),
-                res.bisection_segments, res.single_fits, res.max_distance,
-                "" if res.converged else "  (not converged: %s)" % res.message))
+            wall, cpu, res = timed(pts, tol, cont, args.repeat, segmentation.FAST)
+            row = "%-7s %6d %4s %5.2f %8.2f %7.2f %6d %9s %5d %9.3g" % (
+                name, n, cont, tol, wall, cpu, len(res.segments), res.bisection_segments,
+                res.single_fits, res.max_distance)
+            if args.no_baseline:
+                row += " | %8s %7s %6s %6s" % ("-", "-", "-", "-")
+            else:
+                b_wall, b_cpu, b_res = timed(pts, tol, cont, args.baseline_repeat,
+                                             segmentation.LEGACY)
+                row += " | %8.2f %7.2f %6d %6.3f" % (b_wall, b_cpu, len(b_res.segments),
+                                                     wall / b_wall)
+            if not res.converged:
+                row += "  (not converged: %s)" % res.message
+            print(row)
             sys.stdout.flush()
 
 

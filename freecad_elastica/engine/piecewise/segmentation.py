@@ -36,12 +36,50 @@ from ..initializer import initial_guess
 
 #: fewest working samples on a span (the single fit needs at least four distinct points)
 MIN_SPAN = 5
-#: initial guesses (best first) tried per span after the warm start
-INITIAL_STARTS = 2
-#: Gauss-Newton iterations per span fit in the search (a verdict, not a polish)
-SEARCH_ITER = 20
 #: a join whose two windows deviate less than this part of the tolerance is left alone
 CLEAN_JOIN = 0.01
+
+
+@dataclasses.dataclass(frozen=True)
+class Search:
+    """How hard a span verdict tries; ``FAST`` is the default, ``LEGACY`` the earlier search.
+
+    * ``starts``: initializer guesses (best first) tried after the warm starts;
+      ``thorough_starts`` of them when every start is tried (the balance
+      windows, whose warm starts are the two pieces at the join).
+    * ``warm``: re-cut fitted neighbours tried as starts; ``overlap``: ranked
+      by overlap (else the earlier order, see ``SpanFitter._neighbours``).
+    * ``max_iter``, ``xtol``: the Gauss–Newton refinement of one start (a
+      verdict, not a polish: the joint fit polishes the chosen pieces).
+    * ``fit_points``: most span samples in that refinement (None: the joint
+      fit's own thinning); the verdict is still measured on all of them.
+    * ``cold``: when the full multi-start fitter is called — "first" on every
+      span at a breakpoint until one passes (the earlier rule), "short" only
+      for spans of at most 2·MIN_SPAN samples that fail warm (a failure there
+      would force a sliver piece), and always when no start gave a curve.
+    * ``jump``: balance only joins near a curvature jump above this
+      (times 1/length; None: every join, the earlier rule), see ``_has_jump``.
+    * ``probe_last``: greedy first tries the whole rest of the curve from
+      each breakpoint (earlier rule) instead of galloping up to it.
+    """
+
+    starts: int = 2
+    thorough_starts: int = 1
+    jump: Any = 0.2
+    warm: int = 2
+    overlap: bool = True
+    max_iter: int = 12
+    xtol: float = 1e-5
+    fit_points: Any = 48
+    cold: str = "short"
+    probe_last: bool = False
+
+
+FAST = Search()
+LEGACY = Search(starts=2, thorough_starts=1, jump=None, warm=1, overlap=False, max_iter=20,
+                xtol=1e-7, fit_points=None, cold="first", probe_last=True)
+#: the settings new ``SpanFitter``s take (the benchmark switches to ``LEGACY`` for its ratio)
+SEARCH = FAST
 
 
 @dataclasses.dataclass
@@ -59,17 +97,16 @@ class SpanFitter:
 
     A cold single fit (``single_fit``, by default ``engine.continuous_fit.fit`` with its
     multi-start search) costs seconds; the search makes dozens of fits of
-    overlapping spans.  So a span is first fitted *warm*: the nearest fitted
-    span with the same start (or the piece that ends where it starts, or a
-    span containing it) is re-cut to the new span by arc length (s0 and ℓ
-    moved along the same elastica) and refined by the constrained
-    Gauss-Newton fit of ``joint_fit`` with one piece.  A cold fit is made
-    only when there is nothing to start from, or when the first, shortest
-    span at a breakpoint fails warm.
+    overlapping spans.  So a span is first fitted *warm*: fitted spans that
+    overlap it most (or the piece that ends where it starts) are re-cut to
+    the new span by arc length (s0 and ℓ moved along the same elastica,
+    continued past its ends if need be) and refined by the constrained
+    Gauss-Newton fit of ``joint_fit`` with one piece; then the initializer's
+    guesses.  A cold fit is made only as ``Search.cold`` says.
     """
 
     def __init__(self, pts, s, angles, *, closed, continuity, tolerance, margin, limits,
-                 single_fit):
+                 single_fit, search=None):
         """``angles`` = (angle as a piece's end, angle as a piece's start) per sample."""
         self.pts = np.asarray(pts, dtype=float)
         self.s = np.asarray(s, dtype=float)            # arc length of the working sample
@@ -83,6 +120,7 @@ class SpanFitter:
         self.margin = margin
         self.limits = limits
         self.single_fit = single_fit
+        self.search = search or SEARCH
         self.jumps = None  # |κ after − κ before| per sample, when the caller provides it
         self.cache = {}
         self.thorough = set()
@@ -115,28 +153,45 @@ class SpanFitter:
             return Ends(pts[0].copy(), ang[0], pts[-1].copy(), ang[1]), ang
         return Ends(pts[0].copy(), None, pts[-1].copy(), None), ang
 
-    def _warm_start(self, i, j):
-        """A start curve for span [i, j] re-cut from a fitted neighbouring span, or None."""
-        best, rank = None, None
+    def _neighbours(self, i, j):
+        """Fitted spans to start [i, j] from, best first.
+
+        By overlap (intersection over union of the index intervals), then
+        the piece ending at i; or (``Search.overlap`` false) the earlier
+        order: same start, nearest end; ending at i; the shortest span
+        containing [i, j].
+        """
+        ranked = []
         for c in self.cache.values():
-            if c.elastica is None:
+            if c.elastica is None or c.j <= c.i:
                 continue
-            if c.i == i:
-                r = (0, abs(c.j - j))
-            elif c.j == i:
-                r = (1, 0)
-            elif c.i <= i and c.j >= j:
-                r = (2, c.j - c.i)
+            if not self.search.overlap:
+                if c.i == i:
+                    r = (0, abs(c.j - j))
+                elif c.j == i:
+                    r = (1, 0)
+                elif c.i <= i and c.j >= j:
+                    r = (2, c.j - c.i)
+                else:
+                    continue
             else:
-                continue
-            if rank is None or r < rank:
-                best, rank = c, r
-        if best is None:
-            return None
-        a0, a1 = self.arclength(best.i), self.arclength(best.j)
+                inter = min(c.j, j) - max(c.i, i)
+                if inter > 0:
+                    r = (0, -inter / (max(c.j, j) - min(c.i, i)))
+                elif c.j == i:
+                    r = (1, 0.0)
+                else:
+                    continue
+            ranked.append((r, c))
+        ranked.sort(key=lambda item: item[0])
+        return [c for _, c in ranked[:self.search.warm]]
+
+    def _recut(self, c, i, j):
+        """The elastica of fitted span ``c`` re-cut (by arc length) to span [i, j], or None."""
+        a0, a1 = self.arclength(c.i), self.arclength(c.j)
         ta = (self.arclength(i) - a0) / (a1 - a0)
         tb = (self.arclength(j) - a0) / (a1 - a0)
-        e = best.elastica
+        e = c.elastica
         d = e.to_dict()
         d["s0"] = float(e.s0 + e.ell * ta)
         d["ell"] = float(e.ell * (tb - ta))
@@ -146,15 +201,18 @@ class SpanFitter:
             return None
 
     def _starts(self, i, j, pts, thorough=False):
-        """Start curves: the warm re-cut neighbour, then the §3–4 initial guesses."""
-        warm = self._warm_start(i, j)
-        if warm is not None:
-            yield warm
+        """Start curves: the warm re-cut neighbours, then the §3–4 initial guesses."""
+        for c in self._neighbours(i, j):
+            warm = self._recut(c, i, j)
+            if warm is not None:
+                yield warm
+        seen, limit = 0, self.search.thorough_starts if thorough else self.search.starts
+        if limit <= 0:
+            return
         try:
             guess = initial_guess(pts)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError):
             return
-        seen, limit = 0, 1 if thorough else INITIAL_STARTS
         for curve in [guess.elastica] + list(getattr(guess, "candidates", []) or []):
             if curve is None or seen >= limit:
                 continue
@@ -165,12 +223,14 @@ class SpanFitter:
         pts = self.span_points(i, j)
         self.fits += 1
         ends, ang = self._ends(i, j)
+        opt = self.search
+        extra = {} if opt.fit_points is None else {"per_piece": opt.fit_points}
         best = None
         for start in self._starts(i, j, pts, thorough):
             try:
                 out = joint_fit([start], pts, closed=False, continuity="G0", ends=ends,
                                 limits=blade.BladeLimits(), scale=self.tolerance, rounds=1,
-                                max_iter=SEARCH_ITER, xtol=1e-7)
+                                max_iter=opt.max_iter, xtol=opt.xtol, **extra)
                 cand = self._judge(i, j, out.pieces[0], pts)
             except (ValueError, ArithmeticError, np.linalg.LinAlgError):
                 continue
@@ -178,9 +238,12 @@ class SpanFitter:
                 best = cand
             if best.ok and not thorough:
                 return best
-        first_probe = not any(c.i == i and c.ok for c in self.cache.values())
-        if best is None or first_probe:
-            # nothing to start from, or the first span at a breakpoint: the full fitter decides
+        if opt.cold == "first":
+            cold = best is None or not any(c.i == i and c.ok for c in self.cache.values())
+        else:
+            # a sliver is the one failure the search cannot repair later
+            cold = best is None or (not best.ok and not thorough and j - i <= 2 * MIN_SPAN)
+        if cold:
             self.cold_fits += 1
             try:
                 result = self.single_fit(pts, fix_endpoints=True, fix_tangents=self.fix_tangents,
@@ -236,7 +299,13 @@ def bisect(fitter, s, first, last, *, max_segments):
 
 
 def greedy(fitter, first, last, *, max_segments, min_pieces=1):
-    """Longest acceptable span from each breakpoint; the list of candidates, in order."""
+    """Longest acceptable span from each breakpoint; the list of candidates, in order.
+
+    From breakpoint i: the shortest span [i, i + MIN_SPAN] first, then a
+    gallop (steps doubling from the last piece's length) up to the end of
+    the curve, then bisection between the longest passing and the shortest
+    failing end.  (``Search.probe_last`` tries the whole rest first.)
+    """
     out = []
     i, guess = first, MIN_SPAN
     while i < last:
@@ -245,20 +314,27 @@ def greedy(fitter, first, last, *, max_segments, min_pieces=1):
             break
         # leave room for the pieces still required (a closed curve needs two)
         hi = last - max(min_pieces - len(out) - 1, 0) * MIN_SPAN
-        if hi == last and fitter(i, last).ok:
+        if fitter.search.probe_last and hi == last and fitter(i, last).ok:
             out.append(fitter(i, last))
             break
-        bad = hi if hi == last else hi + 1
+        bad = hi + 1  # one past the last end allowed: "fails" by definition
+        if fitter.search.probe_last and hi == last:
+            bad = last  # tried above and failed
         a, best = i + MIN_SPAN, fitter(i, i + MIN_SPAN)
         if best.ok:
             # gallop from the last piece's length, then bisect: a passes, bad fails
             step = guess
-            while a + step < bad:
-                c = fitter(i, a + step)
+            while a < bad - 1:
+                b = a + step
+                if b >= bad:
+                    if fitter.search.probe_last:
+                        break  # the earlier gallop bisected from here
+                    b = bad - 1
+                c = fitter(i, b)
                 if not c.ok:
-                    bad = a + step
+                    bad = b
                     break
-                a, best, step = a + step, c, 2 * step
+                a, best, step = b, c, 2 * step
             while bad - a > 1:
                 mid = (a + bad) // 2
                 c = fitter(i, mid)
@@ -300,6 +376,23 @@ def merge(fitter, cands, *, closed):
     return cands
 
 
+def _has_jump(fitter, lo, hi):
+    """Whether samples lo..hi show a curvature jump (a join of two elastica) worth balancing.
+
+    ``fitter.jumps`` is |κ after − κ before| from one-sided local fits, in
+    units of 1/(curve length).  On smooth input it is only the estimates'
+    error, O(h²)·κ'' (measured ≤ 0.07 on 300 samples of the Fig. 10-like
+    and closed curves, 1e-5 at 10,000), and there is no place where one
+    elastica gives way to another for the balance to find; at a G1 join of
+    two elastica it is the jump itself (8.5 on the known chain).  Noisy
+    input, whose estimates jump everywhere, is balanced as before.
+    """
+    if fitter.search.jump is None or fitter.jumps is None:
+        return True
+    idx = np.arange(lo, hi + 1) % fitter.n
+    return float(np.max(fitter.jumps[idx])) > fitter.search.jump
+
+
 def balance(fitter, cands, *, passes=1):
     """Move each interior breakpoint to where the curve changes from one elastica to the next.
 
@@ -316,7 +409,8 @@ def balance(fitter, cands, *, passes=1):
     gets its share back when that join moves on the next step).  Joins
     whose windows already deviate less than ``CLEAN_JOIN`` of the tolerance
     are not searched (on smooth input that is most of them; the search is
-    the costly part of the segmentation).
+    the costly part of the segmentation), nor, with ``Search.jump`` set,
+    joins with no curvature jump nearby (see ``_has_jump``).
     """
     cands = list(cands)
     for _ in range(passes):
@@ -335,6 +429,8 @@ def balance(fitter, cands, *, passes=1):
                 return (fitter(b - w, b, thorough=True).deviation
                         + fitter(b, b + w, thorough=True).deviation)
 
+            if not _has_jump(fitter, lo, hi):
+                continue  # smooth here: no place where one elastica gives way to another
             if cost(b0) < CLEAN_JOIN * fitter.tolerance:
                 continue  # both sides already look like one elastica each: nothing to gain
 
