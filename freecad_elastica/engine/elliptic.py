@@ -23,6 +23,11 @@ Method (no SciPy elliptic routine is used; see NOTES.md for their defects)
    k < 1/√2 and through the ascending Landen transformation for
    1/√2 <= k <= √2, the latter analytic in k across k = 1 (both in
    :mod:`.elliptic_landen`).  For k > √2 Appendix A maps to 1/k < 1/√2.
+3. ∂/∂k at fixed u: for 0.1 <= k <= 0.9 and k >= 1.1 from closed forms in
+   the values (:func:`_closed_dk`: DLMF 19.4.2 and Appendix B); near 0 and 1,
+   where those forms cancel, by forward differentiation of the chain.
+For one float k (every evaluation in a fit) the chain of moduli, K, E(k)
+and the periods are formed once and cached (:func:`_plan`).
 
 Accuracy (tests/engine/test_elliptic.py and ``bench/elliptic_bench.py
 --accuracy``, against mpmath at 25 digits): within one period a few 1e-15
@@ -41,12 +46,14 @@ tangent angle of the basic elastica, θ = 2 am(ks, 1/k).
 """
 
 import collections
+import functools
 import math
 
 import numpy as np
 import scipy.special as sps
 
-from .elliptic_landen import BAND_HI, BAND_LO, ascend, complete, descend
+from .elliptic_landen import (BAND_HI, BAND_LO, ascend_chain, climb, complete,
+                              descend_chain)
 from .errors import ElasticaError
 
 __all__ = ["jacobi", "amplitude", "ellip_e", "quarter_period", "ellip_f",
@@ -68,25 +75,30 @@ def _check_modulus(k):
 
 
 def _parity(j):
-    """(-1)**j for integer-valued floats."""
-    return 1.0 - 2.0 * np.mod(j, 2.0)
+    """(-1)**j for integer-valued floats (exact; cheaper than np.mod)."""
+    odd = j - 2.0 * np.floor(0.5 * j)          # 0 or 1
+    return 1.0 - (odd + odd)
 
 
-def _core(x, k, want_dk):
-    """Reduced-argument values and ∂/∂k for one branch of k (k <= √2)."""
-    if np.all(k < BAND_LO):
-        s, c, d, e, ds, dc, dd = descend(x, k, want_dk)
-        de = None
-        if want_dk:
-            # Appendix B's x-component of ∂ζ/∂k, well conditioned for k < 1/√2
-            m1 = (1.0 - k) * (1.0 + k)
-            de = k / m1 * (s * c * d - e * c * c - x * m1 * s * s)
-        return s, c, d, e, ds, dc, dd, de
-    s, c, d, e, ds, dc, dd = ascend(x, k, want_dk)
-    de = None
-    if want_dk:
+def _core(x, k, want_dk, chain=None):
+    """Reduced-argument values and ∂/∂k for one branch of k (k <= √2).
+
+    ``chain`` is the modulus chain of :mod:`.elliptic_landen` when the caller
+    has it (one scalar k); otherwise it is formed here.
+    """
+    if chain is None:
+        chain = descend_chain(k) if np.all(k < BAND_LO) else ascend_chain(k)
+    s, c, d, e, ds, dc, dd = climb(x, chain, want_dk)
+    if not want_dk:
+        return s, c, d, e, None, None, None, None
+    if chain.descending:
+        # Appendix B's x-component of ∂ζ/∂k, well conditioned for k < 1/√2:
+        # ∂E/∂k = k/k'² (sn cn dn - E cn² - k'² u sn²)
+        m1 = (1.0 - k) * (1.0 + k)
+        de = (k / m1) * (c * (s * d - e * c) - (m1 * x) * (s * s))
+    else:
         # ∂E/∂k = (E - u)/k + dn·∂am/∂k with ∂am/∂k = cn ∂sn/∂k - sn ∂cn/∂k
-        de = (e - x) / k + d * (c * ds - s * dc)
+        de = (e - x) * (1.0 / k) + d * (c * ds - s * dc)
     return s, c, d, e, ds, dc, dd, de
 
 
@@ -108,59 +120,23 @@ def _split(k, func, u, want_dk):
     return tuple(out)
 
 
-def _below_one(u, k, want_dk):
-    """0 <= k <= 1: reduce by 2K, evaluate, undo the reduction."""
+def _periods_below(k):
+    """Period 2K of sn, cn for 0 <= k <= 1, 2E(k), and their k-derivatives.
+
+    (0, 0, 0, 0) at k = 1, which has no period.  Float or array k.
+    """
     if isinstance(k, float):
         if k < 1.0:
             big_k, big_e, dk_big, de_big = complete(k)
-            period, e_period, dperiod, de_period = 2 * big_k, 2 * big_e, 2 * dk_big, 2 * de_big
-        else:                                       # k = 1: no period at all
-            period = e_period = dperiod = de_period = 0.0
-    else:
-        finite = k < 1.0
-        big_k, big_e, dk_big, de_big = complete(np.where(finite, k, 0.5))
-        period = np.where(finite, 2.0 * big_k, 0.0)
-        e_period = np.where(finite, 2.0 * big_e, 0.0)
-        dperiod = np.where(finite, 2.0 * dk_big, 0.0)
-        de_period = np.where(finite, 2.0 * de_big, 0.0)
-    return _reduced(u, k, want_dk, period, e_period, dperiod, de_period, False)
+            return 2.0 * big_k, 2.0 * big_e, 2.0 * dk_big, 2.0 * de_big
+        return 0.0, 0.0, 0.0, 0.0
+    finite = k < 1.0
+    return tuple(np.where(finite, 2.0 * v, 0.0)
+                 for v in complete(np.where(finite, k, 0.5)))
 
 
-def _reduced(u, k, want_dk, period, e_period, dperiod, de_period, above):
-    """Evaluate on u = x + j·period and undo the reduction (period 0: none).
-
-    Below 1, sn and cn change sign with j; above 1 (period 4K), sn and dn do.
-    ∂/∂k at fixed u also moves the reduced argument: ∂x/∂k = -j·∂period/∂k.
-    """
-    with np.errstate(divide="ignore", invalid="ignore"):
-        j = np.rint(u / period)
-    j = np.where(np.isfinite(j), j, 0.0)
-    shifted = bool(np.any(j))
-    x = u - j * period if shifted else u
-    s, c, d, e, ds, dc, dd, de = _split(k, _core, x, want_dk) if not above else \
-        _core(x, k, want_dk)
-    if not shifted:
-        return s, c, d, e, j, ds, dc, dd, de
-    sig = _parity(j)
-    e_total = e + j * e_period
-    sn = sig * s
-    cn, dn = (c, sig * d) if above else (sig * c, d)
-    if not want_dk:
-        return sn, cn, dn, e_total, j, None, None, None, None
-    dx = -j * dperiod
-    ds = sig * (ds + dx * c * d)
-    dc = dc - dx * s * d
-    dd = dd - dx * k * k * s * c
-    if above:
-        dd = sig * dd
-    else:
-        dc = sig * dc
-    de = de + dx * d * d + j * de_period
-    return sn, cn, dn, e_total, j, ds, dc, dd, de
-
-
-def _just_above_one(u, k, want_dk):
-    """1 < k <= √2: reduce by 4K (paper's K), evaluate by the ascending chain."""
+def _periods_above(k):
+    """Period 4K (paper's K) for 1 < k <= √2, E(4K), and their k-derivatives."""
     kappa = 1.0 / k
     # complementary modulus of 1/k, √(1 - 1/k²), without the cancellation
     kp = (math.sqrt if isinstance(k, float) else np.sqrt)((k - 1.0) * (k + 1.0)) / k
@@ -172,25 +148,157 @@ def _just_above_one(u, k, want_dk):
     de_period = (2.0 * big_e + 2.0 * k * de_big * dkappa
                  + 2.0 * dk_big * dkappa * (1.0 - k * k) / k
                  + 2.0 * big_k * (-1.0 / (k * k) - 1.0))
-    return _reduced(u, k, want_dk, period, e_period, dperiod, de_period, True)
+    return period, e_period, dperiod, de_period
 
 
-def _far_above_one(u, k, want_dk):
-    """k > √2: Appendix A with the modulus 1/k < 1/√2."""
+def _below_one(u, k, want_dk):
+    """0 <= k <= 1: reduce by 2K, evaluate, undo the reduction."""
+    return _reduced(u, k, want_dk, _periods_below(k), False)
+
+
+def _just_above_one(u, k, want_dk):
+    """1 < k <= √2: reduce by 4K (paper's K), evaluate by the ascending chain."""
+    return _reduced(u, k, want_dk, _periods_above(k), True)
+
+
+def _reduced(u, k, want_dk, periods, above, chain=None):
+    """Evaluate on u = x + j·period and undo the reduction (period 0: none).
+
+    ``periods`` = (period, E over it, their k-derivatives).  Below 1, sn and
+    cn change sign with j; above 1 (period 4K), sn and dn do.  ∂/∂k at fixed
+    u also moves the reduced argument: ∂x/∂k = -j·∂period/∂k.
+    """
+    period, e_period, dperiod, de_period = periods
+    if isinstance(period, float):         # one k: no division by a zero period
+        j = np.rint(u / period) if period > 0.0 else None
+        shifted = j is not None and j.any()
+    else:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            j = np.rint(u / period)
+        j = np.where(np.isfinite(j), j, 0.0)
+        shifted = bool(np.any(j))
+    x = u - j * period if shifted else u
+    if chain is not None or above:
+        s, c, d, e, ds, dc, dd, de = _core(x, k, want_dk, chain)
+    else:
+        s, c, d, e, ds, dc, dd, de = _split(k, _core, x, want_dk)
+    if not shifted:
+        turns = np.zeros(u.shape) if j is None else j
+        return s, c, d, e, turns, ds, dc, dd, de
+    sig = _parity(j)
+    e_total = e + j * e_period
+    sn = sig * s
+    cn, dn = (c, sig * d) if above else (sig * c, d)
+    if not want_dk:
+        return sn, cn, dn, e_total, j, None, None, None, None
+    dx = j * (-dperiod)
+    dxd = dx * d
+    ds = sig * (ds + dxd * c)
+    dc = dc - dxd * s
+    dd = dd - (dx * (k * k)) * (s * c)
+    if above:
+        dd = sig * dd
+    else:
+        dc = sig * dc
+    de = de + dxd * d + j * de_period
+    return sn, cn, dn, e_total, j, ds, dc, dd, de
+
+
+def _far_above(u, k, parts, want_dk):
+    """Appendix A for k > √2 from the values ``parts`` at (ku, 1/k)."""
+    s, c, d, e, j, ds, dc, dd, de = parts
     kappa = 1.0 / k
-    x = k * u
-    s, c, d, e, j, ds, dc, dd, de = _below_one(x, kappa, want_dk)
-    sn, cn, dn = s / k, d, c
+    sn, cn, dn = s * kappa, d, c
     big_e = k * e + u * (1.0 - k * k)
     if not want_dk:
         return sn, cn, dn, big_e, j, None, None, None, None
     # d/dk at fixed u = u·∂/∂x - ∂/∂κ / k², with x = ku and κ = 1/k
     w = kappa * kappa
-    sn_k = (u * c * d - ds * w) / k - s * w
-    cn_k = -u * w * s * c - dd * w
-    dn_k = -u * s * d - dc * w
-    e_k = e + k * u * d * d - de * kappa - 2.0 * k * u
+    uw = u * w
+    sn_k = (u * c * d - ds * w) * kappa - s * w
+    cn_k = -(uw * (s * c) + dd * w)
+    dn_k = -(u * (s * d) + dc * w)
+    e_k = e + (k * u) * (d * d) - de * kappa - (2.0 * k) * u
     return sn, cn, dn, big_e, j, sn_k, cn_k, dn_k, e_k
+
+
+def _far_above_one(u, k, want_dk):
+    """k > √2: Appendix A with the modulus 1/k < 1/√2."""
+    return _far_above(u, k, _below_one(k * u, 1.0 / k, want_dk), want_dk)
+
+
+#: ∂/∂k by the closed forms of :func:`_closed_dk` on these k; the chain's
+#: forward derivatives elsewhere (near 0 the closed forms divide by k, near 1
+#: by k'², and cancel there)
+CLOSED_LO, CLOSED_MID, CLOSED_HI = 0.1, 0.9, 1.1
+
+
+@functools.lru_cache(maxsize=128)
+def _plan(k):
+    """Everything about one float modulus k > 0 that does not depend on u.
+
+    (kind, chain, periods, closed): kind 0 for k <= 1, 1 for 1 < k <= √2
+    (reduction by 4K), 2 for k > √2 (Appendix A at 1/k); ``closed`` when the
+    k-derivatives come from :func:`_closed_dk`.  Fits evaluate the same k for
+    points, Jacobian and constraints, so this is cached.
+    """
+    closed = CLOSED_LO <= k <= CLOSED_MID or k >= CLOSED_HI
+    if k <= 1.0:
+        chain = descend_chain(k) if k < BAND_LO else ascend_chain(k)
+        return 0, chain, _periods_below(k), closed
+    if k <= BAND_HI:
+        return 1, ascend_chain(k), _periods_above(k), closed
+    kappa = 1.0 / k
+    return 2, descend_chain(kappa), _periods_below(kappa), closed
+
+
+def _closed_dk(u, k, sn, cn, dn, e, a):
+    """∂/∂k of sn, cn, dn at fixed u from the values, for k away from 0 and 1.
+
+    With the amplitude φ (sn = sin φ), u = F(φ, k) and DLMF 19.4.2 for
+    ∂F/∂k give ∂φ/∂k = P/(k k'²), P = k² sn cn - dn·A, A = E - k'²u
+    (= k²∫cn²); then ∂sn/∂k = cn ∂φ/∂k, ∂cn/∂k = -sn ∂φ/∂k and, from
+    dn² = 1 - k²sn², ∂dn/∂k = -(k/k'²) sn (sn dn - cn A).  ∂E/∂k is
+    Appendix B's k/k'² (sn cn dn - E cn² - k'²u sn²) = k/k'² (sn cn dn - A cn²) - ku.
+    The identities continue analytically to k > 1 (k'² < 0).  ``a`` is A
+    when the caller has it without cancellation (k > √2), else None.
+    Returns (∂sn, ∂cn, ∂dn, ∂E).
+    """
+    m1 = (1.0 - k) * (1.0 + k)
+    if a is None:
+        a = e - m1 * u
+    sc = sn * cn
+    p = (k * k) * sc - dn * a
+    p *= 1.0 / (k * m1)
+    ca = cn * a
+    f = k / m1
+    return (cn * p, -(sn * p), (-f) * (sn * (sn * dn - ca)),
+            f * (sc * dn - ca * cn) - k * u)
+
+
+def _evaluate_scalar(u, k, want_dk):
+    """:func:`evaluate` for one float k > 0 and a 1-D array u."""
+    kind, chain, periods, closed = _plan(k)
+    chain_dk = want_dk and not closed
+    if kind < 2:
+        parts = _reduced(u, k, chain_dk, periods, kind == 1, chain)
+        if chain_dk or not want_dk:
+            return parts
+        return parts[:5] + _closed_dk(u, k, *parts[:4], None)
+    inner = _reduced(k * u, 1.0 / k, chain_dk, periods, False, chain)
+    parts = _far_above(u, k, inner, chain_dk)
+    if chain_dk or not want_dk:
+        return parts
+    # A = E - k'²u = k·E(ku, 1/k) exactly (Appendix A), no cancellation
+    ds, dc, dd, de = _closed_dk(u, k, *parts[:4], k * inner[3])
+    return parts[:5] + (ds, dc, dd, de)
+
+
+def _at_zero(uu, want_dk):
+    """k = 0 exactly: sin, cos, 1, u; every k-derivative vanishes there."""
+    zero = np.zeros(uu.shape) if want_dk else None
+    return [np.sin(uu), np.cos(uu), np.ones(uu.shape), uu.copy(),
+            np.rint(uu / math.pi), zero, zero, zero, zero]
 
 
 def evaluate(u, k, want_dk=False):
@@ -201,35 +309,36 @@ def evaluate(u, k, want_dk=False):
     is j of the period reduction (2K for k < 1, 4K for k > 1, 0 at k = 1).
     """
     u = np.asarray(u, dtype=float)
+    if np.ndim(k) == 0 and u.ndim <= 1:
+        # the fit's case: one modulus, a vector of arguments
+        try:
+            kf = float(k)
+        except (TypeError, ValueError):
+            kf = math.nan
+        if not (math.isfinite(kf) and kf >= 0.0):
+            _check_modulus(k)              # raises with the right message
+        uu = u.reshape(1) if u.ndim == 0 else u
+        parts = _at_zero(uu, want_dk) if kf == 0.0 else _evaluate_scalar(uu, kf, want_dk)
+        if u.ndim == 0:
+            parts = [None if p is None else p.reshape(()) for p in parts]
+        return Evaluation(*parts)
     k = _check_modulus(k)
-    if k.ndim == 0 and u.ndim <= 1:
-        ku = float(k)
-        uu = u.reshape(-1)
-        shape = u.shape
+    uu, kb = np.broadcast_arrays(u, k)
+    shape = uu.shape
+    uu = uu.reshape(-1)
+    kb = kb.reshape(-1)
+    if kb.size and np.all(kb == kb[0]):
+        parts = _at_zero(uu, want_dk) if kb[0] == 0.0 else \
+            _evaluate_scalar(uu, float(kb[0]), want_dk)
     else:
-        uu, kb = np.broadcast_arrays(u, k)
-        shape = uu.shape
-        uu = uu.reshape(-1)
-        kb = kb.reshape(-1)
-        ku = kb[0] if kb.size and np.all(kb == kb[0]) else kb
-    ku_arr = np.asarray(ku)
-    branches = [(ku_arr <= 1.0, _below_one),
-                ((ku_arr > 1.0) & (ku_arr <= BAND_HI), _just_above_one),
-                (ku_arr > BAND_HI, _far_above_one)]
-    if ku_arr.ndim == 0 and ku == 0.0:
-        # k = 0 exactly: sin, cos, 1, u; every k-derivative vanishes there
-        zero = np.zeros(uu.shape) if want_dk else None
-        parts = [np.sin(uu), np.cos(uu), np.ones(uu.shape), uu.copy(),
-                 np.rint(uu / math.pi), zero, zero, zero, zero]
-    elif ku_arr.ndim == 0:
-        func = next(f for m, f in branches if m)
-        parts = func(uu, float(ku_arr), want_dk)
-    else:
+        branches = [(kb <= 1.0, _below_one),
+                    ((kb > 1.0) & (kb <= BAND_HI), _just_above_one),
+                    (kb > BAND_HI, _far_above_one)]
         parts = [None if (i >= 5 and not want_dk) else np.empty(uu.shape)
                  for i in range(9)]
         for mask, func in branches:
             if np.any(mask):
-                for o, p in zip(parts, func(uu[mask], ku_arr[mask], want_dk)):
+                for o, p in zip(parts, func(uu[mask], kb[mask], want_dk)):
                     if o is not None:
                         o[mask] = p
     parts = [None if p is None else np.reshape(p, shape) for p in parts]

@@ -36,6 +36,7 @@ Derivatives returned are ∂/∂k of sn, cn, dn at fixed argument; the caller
 gets ∂E/∂k from identities (see :mod:`.elliptic`).
 """
 
+import collections
 import functools
 import math
 
@@ -48,6 +49,35 @@ ASCEND_TOL = 2e-7
 #: the two schemes meet at the self-complementary modulus
 BAND_LO = math.sqrt(0.5)
 BAND_HI = math.sqrt(2.0)
+_ONE = np.asarray(1.0)          # a 0-d array operand costs numpy less than a float
+
+#: A chain of moduli: ``levels`` from the bottom up, the bottom modulus
+#: ``k_n`` (k_N or p_N) with its derivative ``dk_n`` in the original k, the
+#: argument scale x_N/x, ``dlog`` = ∂ log(scale)/∂k, and ``e_x``: the terms
+#: linear in x of every level's E step, carried down to the bottom (below).
+Chain = collections.namedtuple("Chain", "descending levels k_n dk_n scale dlog e_x")
+
+
+def _finish_chain(descending, levels, k_n, dk_n, scale, dlog):
+    """Chain from top-down ``levels`` (coef[3] = factor of E, coef[4] = of x).
+
+    Each E step reads e <- B·e + X·x + T (B = coef[3], X = coef[4], T the
+    level's term in sn, cn).  Unrolled from the bottom (level 1) up, the x
+    terms add up to (ΠB)·β·x with β = Σ_i X_i / (B_1···B_i), so the climb
+    adds β·x once at the bottom instead of X·x at every level (same
+    magnitudes, hence the same rounding, with two operations less a level).
+    For one float k the coefficients are stored as 0-d arrays: numpy
+    multiplies those by an array about twice as fast as Python floats.
+    """
+    levels = levels[::-1]
+    beta, prod = 0.0, 1.0
+    for coef in levels:
+        prod = prod * coef[3]
+        beta = beta + coef[4] / prod
+    if isinstance(k_n, float):
+        levels = tuple(tuple(np.asarray(v) for v in coef) for coef in levels)
+        scale, beta = np.asarray(scale), np.asarray(beta)
+    return Chain(descending, tuple(levels), k_n, dk_n, scale, dlog, beta)
 
 
 def _any_above(values, tol):
@@ -70,10 +100,11 @@ def _near_zero(y, k, dk, dlog, want_dk):
     sy, cy = np.sin(y), np.cos(y)
     h = 0.25 * k * k
     w = y - sy * cy
-    s = sy - h * w * cy
-    c = cy + h * w * sy
-    d = 1.0 - 2.0 * h * sy * sy
-    e = y - 2.0 * h * w
+    hw = h * w
+    s = sy - hw * cy
+    c = cy + hw * sy
+    d = _ONE - (2.0 * h) * (sy * sy)
+    e = y - (hw + hw)
     if not want_dk:
         return s, c, d, e, None, None, None
     dy = y * dlog
@@ -116,13 +147,14 @@ def _near_one(y, p, dp, dlog, want_dk):
     return s, c, d, e, ds, dc, dd
 
 
-def descend(x, k, want_dk=False):
-    """sn, cn, dn, E at (x, k) for 0 <= k < 1/√2 and |x| <= K(k).
+def descend_chain(k):
+    """Gauss's chain of moduli for :func:`climb` (float or array k).
 
-    ``k`` is a float or an array broadcasting with ``x``.  Returns
-    ``(s, c, d, e, ds, dc, dd)``; the last three are None unless ``want_dk``.
+    Depends on k only, so callers with a fixed k compute it once (see
+    :func:`.elliptic.evaluate`).  Each level stores its modulus k_{n+1} = q,
+    ∂q/∂k₀ and the scalar factors of the climb formulas of the module
+    docstring.
     """
-    # chain of moduli; each level's modulus, its k-derivative and 1/(1+k_{n+1})
     levels = []
     kn, dkn = k, 1.0
     scale, dlog = 1.0, 0.0           # x_n = scale·x, dlog = ∂ log(scale)/∂k
@@ -133,26 +165,87 @@ def descend(x, k, want_dk=False):
         dk1 = dkn * 2.0 * kn / ((1.0 + kp) ** 2 * kp)
         scale = scale / (1.0 + k1)
         dlog = dlog - dk1 / (1.0 + k1)
-        levels.append((k1, dk1, scale))
+        i_plus = 1.0 / (1.0 + k1)
+        # (q, dq, 1 + q, E factor, x factor, sn·cn factor, 2q)
+        levels.append((k1, dk1, 1.0 + k1, 2.0 * i_plus, -(1.0 - k1) * scale,
+                       2.0 * k1 * i_plus, 2.0 * k1))
         kn, dkn = k1, dk1
-    s, c, d, e, ds, dc, dd = _near_zero(scale * x, kn, dkn, dlog, want_dk)
-    # climb back: level (q, dq, scale_q) rebuilds modulus k_n from k_{n+1} = q
-    for q, dq, sc_q in reversed(levels):
-        s2 = s * s
-        w = 1.0 / (1.0 + q * s2)
-        cd = c * d
-        sn = (1.0 + q) * s * w
-        cn = cd * w
-        dn = 2.0 * w - 1.0
-        i_plus = 1.0 / (1.0 + q)
-        e = (2.0 * i_plus) * e - ((1.0 - q) * sc_q) * x + (2.0 * q * i_plus) * (s * cn)
+    return _finish_chain(True, levels, kn, dkn, scale, dlog)
+
+
+def ascend_chain(k):
+    """Landen's ascending chain for :func:`climb` (float or array k)."""
+    p = (1.0 - k) / (1.0 + k)
+    dp = -2.0 / (1.0 + k) ** 2
+    levels = []
+    scale, dlog = 1.0, 0.0
+    while True:              # at least one level, so that ∂/∂k is right at k = 1
+        scale = scale / (1.0 + p)
+        dlog = dlog - dp / (1.0 + p)
+        i_plus, i_minus = 1.0 / (1.0 + p), 1.0 / (1.0 - p)
+        # (p, dp, 1 + p, E factor, x factor, r factor, 1/(1+p), 1/(1-p))
+        levels.append((p, dp, 1.0 + p, 2.0 * i_plus, 2.0 * p * scale * i_plus, 1.0 - p,
+                       i_plus, i_minus))
+        if not _any_above(p, ASCEND_TOL):
+            break
+        m = _sqrt((1.0 - p) * (1.0 + p))
+        # p_{n+1} = (1 - M)/(1 + M) = p²/(1 + M)², dp_{n+1}/dp_n = 2p/((1+M)² M)
+        p, dp = p * p / (1.0 + m) ** 2, dp * 2.0 * p / ((1.0 + m) ** 2 * m)
+    return _finish_chain(False, levels, p, dp, scale, dlog)
+
+
+def climb(x, chain, want_dk=False):
+    """sn, cn, dn, E (and ∂/∂k of the first three) at x through ``chain``.
+
+    The descending or ascending formulas of the module docstring, applied
+    from the bottom of the chain up; the scalar factors of each level were
+    formed once by :func:`descend_chain` / :func:`ascend_chain`.
+    """
+    y = chain.scale * x
+    if chain.descending:
+        s, c, d, e, ds, dc, dd = _near_zero(y, chain.k_n, chain.dk_n, chain.dlog, want_dk)
+        e = e + chain.e_x * x
+        for q, dq, one_q, two_ip, _, e_fac, two_q in chain.levels:
+            s2 = s * s
+            w = np.reciprocal(q * s2 + _ONE)
+            sw = s * w
+            cd = c * d
+            cn = cd * w
+            e = two_ip * e + e_fac * (s * cn)
+            if want_dk:
+                # mdw = -∂w/∂k₀
+                mdw = (w * w) * (dq * s2 + two_q * (s * ds))
+                ds = dq * sw + one_q * (ds * w - s * mdw)
+                dc = (dc * d + c * dd) * w - cd * mdw
+                dd = -2.0 * mdw
+            s, c, d = one_q * sw, cn, (w + w) - _ONE
+        return s, c, d, e, ds, dc, dd
+    s, c, d, e, ds, dc, dd = _near_one(y, chain.k_n, chain.dk_n, chain.dlog, want_dk)
+    e = e + chain.e_x * x
+    for q, dq, one_q, two_ip, _, e_fac, i_plus, i_minus in chain.levels:
+        inv_d = np.reciprocal(d)             # one division per level
+        r = s * c * inv_d
+        g = q * inv_d
+        cn = (d - g) * i_minus
+        dn = (d + g) * i_plus
+        e = two_ip * e - e_fac * r
         if want_dk:
-            dw = -w * w * (dq * s2 + 2.0 * q * s * ds)
-            dsn = dq * s * w + (1.0 + q) * (ds * w + s * dw)
-            dcn = (dc * d + c * dd) * w + cd * dw
-            ds, dc, dd = dsn, dcn, 2.0 * dw
-        s, c, d = sn, cn, dn
+            dr = (ds * c + s * dc - r * dd) * inv_d
+            dg = (dq - g * dd) * inv_d
+            ds = dq * r + one_q * dr
+            dc = (dd - dg + dq * cn) * i_minus
+            dd = (dd + dg - dq * dn) * i_plus
+        s, c, d = one_q * r, cn, dn
     return s, c, d, e, ds, dc, dd
+
+
+def descend(x, k, want_dk=False):
+    """sn, cn, dn, E at (x, k) for 0 <= k < 1/√2 and |x| <= K(k).
+
+    ``k`` is a float or an array broadcasting with ``x``.  Returns
+    ``(s, c, d, e, ds, dc, dd)``; the last three are None unless ``want_dk``.
+    """
+    return climb(x, descend_chain(k), want_dk)
 
 
 def ascend(x, k, want_dk=False):
@@ -162,37 +255,7 @@ def ascend(x, k, want_dk=False):
     |x| <= 2K(k) with the paper's K(k) = K(1/k)/(2k) (one period of cn).
     Returns ``(s, c, d, e, ds, dc, dd)`` like :func:`descend`.
     """
-    p = (1.0 - k) / (1.0 + k)
-    dp = -2.0 / (1.0 + k) ** 2
-    levels = []
-    scale, dlog = 1.0, 0.0
-    while True:              # at least one level, so that ∂/∂k is right at k = 1
-        scale = scale / (1.0 + p)
-        dlog = dlog - dp / (1.0 + p)
-        levels.append((p, dp, scale))
-        if not _any_above(p, ASCEND_TOL):
-            break
-        m = _sqrt((1.0 - p) * (1.0 + p))
-        # p_{n+1} = (1 - M)/(1 + M) = p²/(1 + M)², dp_{n+1}/dp_n = 2p/((1+M)² M)
-        p, dp = p * p / (1.0 + m) ** 2, dp * 2.0 * p / ((1.0 + m) ** 2 * m)
-    s, c, d, e, ds, dc, dd = _near_one(scale * x, p, dp, dlog, want_dk)
-    for q, dq, sc_q in reversed(levels):
-        inv_d = 1.0 / d                      # one division per level
-        i_plus, i_minus = 1.0 / (1.0 + q), 1.0 / (1.0 - q)
-        r = s * c * inv_d
-        g = q * inv_d
-        sn = (1.0 + q) * r
-        cn = (d - g) * i_minus
-        dn = (d + g) * i_plus
-        e = (2.0 * i_plus) * e + (2.0 * q * sc_q * i_plus) * x - (1.0 - q) * r
-        if want_dk:
-            dr = (ds * c + s * dc - r * dd) * inv_d
-            dg = (dq - g * dd) * inv_d
-            ds = dq * r + (1.0 + q) * dr
-            dc = (dd - dg + dq * cn) * i_minus
-            dd = (dd + dg - dq * dn) * i_plus
-        s, c, d = sn, cn, dn
-    return s, c, d, e, ds, dc, dd
+    return climb(x, ascend_chain(k), want_dk)
 
 
 @functools.lru_cache(maxsize=256)

@@ -270,3 +270,21 @@ def test_bad_modulus_is_refused():
             elliptic.jacobi(0.3, k)
     with pytest.raises(ElasticaError):
         elliptic.complete_e(1.5)
+
+
+@pytest.mark.parametrize("k", [elliptic.CLOSED_LO, elliptic.CLOSED_MID, elliptic.CLOSED_HI])
+def test_k_derivatives_at_the_scheme_switches(k):
+    """∂/∂k switches from the chain's forward derivatives to the closed forms at
+    k = 0.1, 0.9, 1.1: just below and just above, both agree with mpmath."""
+    us = np.array([-7.9, -2.2, 0.6, 4.3, 61.0])
+    h = 1e-6
+    for kk in (k * (1 - 1e-13), k * (1 + 1e-13)):
+        ev = elliptic.evaluate(us, kk, want_dk=True)
+        for name in ("sn", "cn", "dn"):
+            ref = np.array([float(mp.re(mp.diff(
+                lambda t: mp.ellipfun(name, mp.mpf(u), m=t * t), mp.mpf(kk)))) for u in us])
+            err = np.abs(getattr(ev, name + "_k") - ref)
+            assert np.all(err < 1e-11 * (1 + np.abs(ref))), (name, kk, err)
+        # E_k against differences of E itself (E is checked against quadrature above)
+        fd = (elliptic.ellip_e(us, kk + h) - elliptic.ellip_e(us, kk - h)) / (2 * h)
+        assert np.all(np.abs(ev.e_k - fd) < 1e-7 * (1 + np.abs(fd))), kk
