@@ -70,6 +70,9 @@ class CircularArc(Elastica):
         sn, cs = np.sin(s), np.cos(s)
         return _stack(sn, 1.0 - cs), _stack(cs, sn), np.zeros((s.size, 2))
 
+    def _zeta_velocity(self, s):
+        return _stack(np.cos(s), np.sin(s))
+
     def _curvature_parts(self, s, want_dk):
         ones = np.ones(s.size)
         return ones, np.zeros(s.size), (np.zeros(s.size) if want_dk else None)

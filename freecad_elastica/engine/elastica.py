@@ -33,10 +33,10 @@ import math
 
 import numpy as np
 
-from .elliptic import evaluate, quarter_period
+from .elliptic import _parity, evaluate, quarter_period
 from .errors import ElasticaError
 
-__all__ = ["basic_zeta", "basic_zeta_partials", "Elastica", "PARAM_NAMES"]
+__all__ = ["basic_zeta", "basic_zeta_partials", "basic_theta", "Elastica", "PARAM_NAMES"]
 
 #: order of the seven control parameters
 PARAM_NAMES = ("k", "s0", "ell", "S", "phi", "x0", "y0")
@@ -47,7 +47,11 @@ def _flat(s):
 
 
 def _stack(x, y):
-    return np.stack((x, y), axis=-1)
+    """Columns x, y as an (n, 2) array (cheaper than np.stack for short rows)."""
+    out = np.empty((x.shape[0], 2))
+    out[:, 0] = x
+    out[:, 1] = y
+    return out
 
 
 def basic_zeta(s, k):
@@ -65,10 +69,11 @@ def basic_zeta_partials(s, k):
     """
     s = _flat(s)
     ev = evaluate(s, k, True)
-    zeta = _stack(2.0 * ev.e - s, 2.0 * k * (1.0 - ev.cn))
+    one_cn = 1.0 - ev.cn
+    zeta = _stack(2.0 * ev.e - s, (2.0 * k) * one_cn)
     dn = ev.dn
-    dzeta_ds = _stack(2.0 * dn * dn - 1.0, 2.0 * k * ev.sn * dn)
-    dzeta_dk = _stack(2.0 * ev.e_k, 2.0 * (1.0 - ev.cn) - 2.0 * k * ev.cn_k)
+    dzeta_ds = _stack(2.0 * (dn * dn) - 1.0, (2.0 * k) * (ev.sn * dn))
+    dzeta_dk = _stack(2.0 * ev.e_k, 2.0 * one_cn - (2.0 * k) * ev.cn_k)
     return zeta, dzeta_ds, dzeta_dk
 
 
@@ -76,8 +81,17 @@ def _basic_half_angle(ev, k):
     """θ(s)/2 of the basic elastica (module docstring) from an Evaluation."""
     if k <= 1.0:
         return np.arctan2(k * ev.sn, ev.dn)
-    sig = 1.0 - 2.0 * np.mod(ev.turns, 2.0)
+    sig = _parity(ev.turns)
     return np.arctan2(sig * k * ev.sn, sig * ev.dn) + math.pi * ev.turns
+
+
+def basic_theta(ev, k):
+    """θ(s), ∂θ/∂k and θ'(s) = 2k cn of the basic elastica from an Evaluation
+    with k-derivatives (scalar k >= 0)."""
+    theta = 2.0 * _basic_half_angle(ev, k)
+    # θ/2 = angle of (dn, k sn), a unit vector: d(θ/2) = dn·d(k sn) - k sn·d(dn)
+    theta_k = 2.0 * (ev.dn * (ev.sn + k * ev.sn_k) - k * ev.sn * ev.dn_k)
+    return theta, theta_k, 2.0 * k * ev.cn
 
 
 def _finite(name, value):
@@ -183,13 +197,18 @@ class Elastica:
         return hash((type(self).__name__,) + tuple(self.params))
 
     # ------------------------------------------------------- the basic curve
-    # CircularArc overrides these four; everything below is written in them.
+    # CircularArc overrides these five; everything below is written in them.
     def _zeta(self, s):
         ev = evaluate(s, self.k)
         return _stack(2.0 * ev.e - s, 2.0 * self.k * (1.0 - ev.cn))
 
     def _zeta_partials(self, s):
         return basic_zeta_partials(s, self.k)
+
+    def _zeta_velocity(self, s):
+        """ζ'(s) = (2dn² - 1, 2k sn dn) (Appendix B), without the k-derivatives."""
+        ev = evaluate(s, self.k)
+        return _stack(2.0 * (ev.dn * ev.dn) - 1.0, (2.0 * self.k) * (ev.sn * ev.dn))
 
     def _curvature_parts(self, s, want_dk):
         """Basic curvature 2k·cn, its s-derivative, and (if asked) ∂/∂k."""
@@ -204,12 +223,9 @@ class Elastica:
         """Basic tangent angle θ(s), and (if asked) ∂θ/∂k and θ'(s)."""
         k = self.k
         ev = evaluate(s, k, want_dk)
-        theta = 2.0 * _basic_half_angle(ev, k)
         if not want_dk:
-            return theta, None, None
-        # θ/2 = angle of (dn, k sn), a unit vector: d(θ/2) = dn·d(k sn) - k sn·d(dn)
-        theta_k = 2.0 * (ev.dn * (ev.sn + k * ev.sn_k) - k * ev.sn * ev.dn_k)
-        return theta, theta_k, 2.0 * k * ev.cn
+            return 2.0 * _basic_half_angle(ev, k), None, None
+        return basic_theta(ev, k)
 
     # -------------------------------------------------------------- the curve
     def _s(self, t):
@@ -233,7 +249,7 @@ class Elastica:
     def velocity(self, t):
         """dγ/dt = S·ℓ·R_φ·ζ'(s), (n, 2); its norm is the length."""
         _, s = self._s(t)
-        return (self.S * self.ell) * self._rotate(self._zeta_partials(s)[1])
+        return (self.S * self.ell) * self._rotate(self._zeta_velocity(s))
 
     def curvature(self, t):
         """Signed curvature (2.4): sign(ℓ)·(2k/S)·cn(s0 + ℓt), (n,)."""
@@ -255,12 +271,14 @@ class Elastica:
         """∂γ/∂(k, s0, ell, S, phi, x0, y0), analytic, shape (n, 2, 7)."""
         t, s = self._s(t)
         zeta, zeta_s, zeta_k = self._zeta_partials(s)
+        c, sn = math.cos(self.phi), math.sin(self.phi)
+        rot = np.array([[c, sn], [-sn, c]])          # rows times rot = rows rotated by φ
         jac = np.empty((t.size, 2, 7))
-        rz = self._rotate(zeta)
-        rzs = self._rotate(zeta_s)
-        jac[:, :, 0] = self._rotate(self.S * zeta_k)
-        jac[:, :, 1] = self.S * rzs
-        jac[:, :, 2] = (self.S * t)[:, None] * rzs
+        rz = zeta @ rot
+        rzs = zeta_s @ (self.S * rot)
+        jac[:, :, 0] = zeta_k @ (self.S * rot)
+        jac[:, :, 1] = rzs
+        jac[:, :, 2] = t[:, None] * rzs
         jac[:, :, 3] = rz
         jac[:, 0, 4] = -self.S * rz[:, 1]          # ∂R_φ/∂φ = R_φ rotated by 90°
         jac[:, 1, 4] = self.S * rz[:, 0]

@@ -30,7 +30,8 @@ confused with one that turns δ.
 
 import numpy as np
 
-from .elastica import Elastica, basic_zeta_partials
+from .elastica import Elastica, basic_theta, basic_zeta_partials
+from .elliptic import evaluate
 
 MODES = ("free", "ends", "tangents", "ends+tangents")
 
@@ -74,6 +75,34 @@ def _complex(v):
     return v[..., 0] + 1j * v[..., 1]
 
 
+def shape_partials(s, k, n_angle=0):
+    """ζ_k, ∂ζ/∂s, ∂ζ/∂k at s as complex numbers x + iy, from one evaluation.
+
+    Same values as :func:`signed_zeta_partials` (any real k); when
+    ``n_angle`` > 0 also θ_ζ, ∂θ_ζ/∂s and ∂θ_ζ/∂k of
+    :func:`basic_theta_partials` at the last ``n_angle`` arguments, taken from
+    the same Jacobi values (the fit needs both at the two ends).
+    """
+    kk = abs(k)
+    ev = evaluate(s, kk, True)
+    one_cn = 1.0 - ev.cn
+    mirror = -1.0 if k < 0 else 1.0      # ζ_{−k} = conj(ζ_k)
+    Z = np.empty(s.shape, dtype=complex)
+    Z.real = 2.0 * ev.e - s
+    Z.imag = (2.0 * k) * one_cn          # 2|k|(1 − cn), mirrored for k < 0
+    Zs = np.empty(s.shape, dtype=complex)
+    Zs.real = 2.0 * ev.dn * ev.dn - 1.0
+    Zs.imag = (2.0 * k) * (ev.sn * ev.dn)
+    Zk = np.empty(s.shape, dtype=complex)
+    Zk.real = (2.0 * mirror) * ev.e_k    # −conj(∂ζ/∂k) for k < 0: x odd, y even
+    Zk.imag = 2.0 * one_cn - (2.0 * kk) * ev.cn_k
+    if not n_angle:
+        return Z, Zs, Zk, None
+    tail = ev.__class__(*(v[-n_angle:] for v in ev))
+    th, thk, ths = basic_theta(tail, kk)
+    return Z, Zs, Zk, (mirror * th, mirror * ths, thk)
+
+
 class ReducedProblem:
     """F(q) and its constraints for one sample, one mode and a fixed ℓ sign.
 
@@ -88,6 +117,11 @@ class ReducedProblem:
         self.X = _complex(np.asarray(points, dtype=float))
         self.w = np.asarray(weights, dtype=float)
         self.tau = np.asarray(tau, dtype=float)
+        self._tau_ends = np.concatenate([self.tau, [0.0, 1.0]])  # samples, then both ends
+        # constants of the linear least squares in (a, b)
+        self._inv_w_sum = 1.0 / self.w.sum()
+        self._mean_X = np.dot(self.w, self.X) * self._inv_w_sum
+        self._w_Xc = self.w * (self.X - self._mean_X)
         self.mode = mode
         self.theta_a = float(theta_a)
         self.turning = float(turning)
@@ -109,16 +143,18 @@ class ReducedProblem:
             self._cache_q, self._cache = q.copy(), out
             return out
         k, s0, ell = q
-        s = np.concatenate([s0 + ell * self.tau, [s0, s0 + ell]])
-        z, zs, zk = signed_zeta_partials(s, k)
-        Z, Zs, Zk = _complex(z), _complex(zs), _complex(zk)
         n = len(self.tau)
+        s = s0 + ell * self._tau_ends
+        Z, Zs, Zk, ang = shape_partials(s, k, 2 if "tangents" in self.mode else 0)
         # dZ/dq: columns k, s0, ell (for the samples and the two ends)
-        dZ = np.stack([Zk, Zs, Zs * np.concatenate([self.tau, [0.0, 1.0]])], axis=1)
+        dZ = np.empty((n + 2, 3), dtype=complex)
+        dZ[:, 0] = Zk
+        dZ[:, 1] = Zs
+        np.multiply(Zs, self._tau_ends, out=dZ[:, 2])
         out = {"Z": Z[:n], "dZ": dZ[:n], "Z0": Z[n], "Z1": Z[n + 1],
                "dZ0": dZ[n], "dZ1": dZ[n + 1]}
-        if "tangents" in self.mode:
-            th, ths, thk = basic_theta_partials([s0, s0 + ell], k)
+        if ang is not None:
+            th, ths, thk = ang
             out["theta"] = th
             out["dtheta0"] = np.array([thk[0], ths[0], 0.0])
             out["dtheta1"] = np.array([thk[1], ths[1], ths[1]])
@@ -129,20 +165,24 @@ class ReducedProblem:
 
     def _finish(self, out, a, b, dr):
         """Objective and gradient from residuals r and their q-derivatives dr."""
-        r = a * out["Z"] + b - self.X
+        r = a * out["Z"] + (b - self.X)
         out["a"], out["b"], out["r"] = a, b, r
-        out["F"] = 0.5 * float(np.dot(self.w, (r * r.conjugate()).real))
-        out["grad"] = np.real(np.einsum("i,i,ij->j", self.w, r.conjugate(), dr))
+        wr = self.w * r.conjugate()
+        out["F"] = 0.5 * float(np.dot(wr, r).real)
+        out["grad"] = (wr @ dr).real
         out["dr"] = dr
 
+    def _centred(self, Z):
+        """Z minus its weighted mean, the mean, and D = Σ w |Z − mean|²."""
+        mean = np.dot(self.w, Z) * self._inv_w_sum
+        Zc = Z - mean
+        return Zc, mean, float(np.dot(self.w, Zc.real * Zc.real + Zc.imag * Zc.imag))
+
     def _solve_free(self, out, ell):
-        Z, X, w = out["Z"], self.X, self.w
-        W = w.sum()
-        Zc = Z - np.dot(w, Z) / W
-        Xc = X - np.dot(w, X) / W
-        D = float(np.dot(w, (Zc * Zc.conjugate()).real))
-        a = np.dot(w, Zc.conjugate() * Xc) / D if D > 0 else 0.0
-        b = np.dot(w, X - a * Z) / W
+        Zc, mean, D = self._centred(out["Z"])
+        # a = Σ w conj(Zc) Xc / D (vdot conjugates its first argument)
+        a = np.vdot(Zc, self._w_Xc) / D if D > 0 else 0.0
+        b = self._mean_X - a * mean
         # envelope theorem: (a, b) optimal, differentiate through Z only
         self._finish(out, a, b, a * out["dZ"])
 
@@ -161,14 +201,12 @@ class ReducedProblem:
         phi = self.theta_a - out["theta"][0] - (np.pi if ell < 0 else 0.0)
         U = np.exp(1j * phi)
         dphi = -out["dtheta0"]
-        Z, X, w = out["Z"], self.X, self.w
-        W = w.sum()
-        Zc = Z - np.dot(w, Z) / W
-        Xc = X - np.dot(w, X) / W
-        D = float(np.dot(w, (Zc * Zc.conjugate()).real))
-        S = float(np.real(np.dot(w, (U * Zc).conjugate() * Xc))) / D if D > 0 else 0.0
+        Z = out["Z"]
+        Zc, mean, D = self._centred(Z)
+        # S = Re Σ w conj(U Zc) Xc / D
+        S = float((np.vdot(Zc, self._w_Xc) * U.conjugate()).real) / D if D > 0 else 0.0
         a = S * U
-        b = np.dot(w, X - a * Z) / W
+        b = self._mean_X - a * mean
         # envelope theorem in (S, b): q enters through Z and through U = e^{iφ(q)}
         dr = a * out["dZ"] + (1j * a * Z)[:, None] * dphi[None, :]
         self._finish(out, a, b, dr)

@@ -287,3 +287,35 @@ def test_circular_arc_is_exact():
         CircularArc.through((0, 0), 0.0, 0.0, 1.0)
     with pytest.raises(ElasticaError):
         CircularArc(k=2.0)
+
+
+def test_fit_shape_partials_from_one_evaluation():
+    """fit_reduced.shape_partials (ζ, ∂ζ/∂s, ∂ζ/∂k as complex numbers and θ at the
+    ends, all from one evaluation) against central differences of basic_zeta and
+    of the tangent angle, negative k (the mirror image) included."""
+    from freecad_elastica.engine.fit_reduced import shape_partials
+    s = np.linspace(-5, 7, 41)
+    for k in (-1.3, -0.4, 0.0, 0.3, 0.95, 1.0, 1.2, 4.0):
+        Z, Zs, Zk, (th, ths, thk) = shape_partials(s, k, 2)
+        ka = abs(k)
+        zeta = basic_zeta(s, ka) * [1.0, math.copysign(1.0, k)]
+        assert np.allclose(Z.real, zeta[:, 0], atol=1e-14) and np.allclose(Z.imag, zeta[:, 1], atol=1e-14)
+
+        def zc(ss, kk):
+            z = basic_zeta(ss, abs(kk)) * [1.0, math.copysign(1.0, kk) if kk else 1.0]
+            return z[:, 0] + 1j * z[:, 1]
+
+        hs, hk = 1e-6, 1e-6 * max(1.0, ka)
+        assert relerr(Zs, (zc(s + hs, k) - zc(s - hs, k)) / (2 * hs)) < 1e-6
+        if k != 0.0:
+            assert relerr(Zk, (zc(s, k + hk) - zc(s, k - hk)) / (2 * hk)) < 1e-6
+
+        def theta(ss, kk):
+            return math.copysign(1.0, kk) * Elastica(abs(kk), 0.0, 1.0, 1.0, 0.0).tangent_angle(ss)
+
+        ends = s[-2:]
+        assert np.allclose(th, theta(ends, k if k else 1e-300), atol=1e-13)
+        assert relerr(ths, (theta(ends + hs, k) - theta(ends - hs, k)) / (2 * hs) if k else
+                      np.zeros(2)) < 1e-6
+        if k != 0.0:
+            assert relerr(thk, (theta(ends, k + hk) - theta(ends, k - hk)) / (2 * hk)) < 1e-6
