@@ -1,16 +1,17 @@
-"""Speed of the elliptic core and the basic elastica, against scipy.special.ellipj.
+"""Speed of the elliptic core and the basic elastica, against SciPy in the same run.
 
-Run:  /usr/bin/python3 bench/elliptic_bench.py [n_points]
+Run:  /usr/bin/python3 bench/elliptic_bench.py [n_points ...]   (default 200 1000)
 
-Prints, for several moduli k, the median CPU time in microseconds of one call on
-n points (default 1000) of s in [-4, 4]:
-  ellipj     scipy.special.ellipj(s, k²) (baseline; k <= 1 only, and known to
-             be inaccurate near m = 1 — see NOTES.md)
-  jacobi     elliptic.jacobi(s, k)
-  zeta       elastica.basic_zeta(s, k)
+Prints, for several moduli k (below 1, near 1, above 1) and each n, the median
+CPU time in microseconds of one call on n points of s in [-4, 4]:
+  scipy      scipy.special.ellipj(s, k²) followed by ellipeinc(am, k²), the
+             values evaluate() returns (baseline; k < 1 only, and known to be
+             inaccurate near m = 1 — see NOTES.md)
+  evaluate   elliptic.evaluate(s, k): sn, cn, dn, E and the period count
+  eval+dk    elliptic.evaluate(s, k, want_dk=True): also the four ∂/∂k
+  ratio      evaluate / scipy
   partials   elastica.basic_zeta_partials(s, k)  (ζ, ∂ζ/∂s, ∂ζ/∂k)
   jacobian   Elastica(...).jacobian(t), the (n, 2, 7) array
-and the ratio partials / ellipj.
 
 With ``--accuracy`` it prints instead the largest errors near k = 1 against
 mpmath (25 digits): sn, cn, dn, E on 200 arguments out to 50 periods, and
@@ -29,7 +30,7 @@ import scipy.special as sps
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 from freecad_elastica.engine import elliptic  # noqa: E402
-from freecad_elastica.engine.elastica import Elastica, basic_zeta, basic_zeta_partials  # noqa: E402
+from freecad_elastica.engine.elastica import Elastica, basic_zeta_partials  # noqa: E402
 
 
 def median_us(func, number=200, repeat=7):
@@ -73,28 +74,37 @@ def accuracy():
         print("%-16.13g %9.1e %9.1e %9.1e %9.1e %9.1e %11.1e" % ((k,) + tuple(errs)))
 
 
+def scipy_values(s, k):
+    """sn, cn, dn (ellipj) and E(u) = E(am u | m) (ellipeinc), as SciPy gives them."""
+    m = k * k
+    sn, cn, dn, am = sps.ellipj(s, m)
+    return sn, cn, dn, sps.ellipeinc(am, m)
+
+
 def main():
     if "--accuracy" in sys.argv:
         accuracy()
         return
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 1000
-    s = np.linspace(-4.0, 4.0, n)
-    t = np.linspace(0.0, 1.0, n)
-    ks = [0.0, 0.3, 0.7, 0.9089, 0.99, 1 - 1e-9, 1.0, 1 + 1e-9, 1.2, 1.5, 3.0, 20.0]
-    head = "%-12s %9s %9s %9s %9s %9s %8s" % ("k", "ellipj", "jacobi", "zeta", "partials",
-                                             "jacobian", "ratio")
-    print("n = %d points, median µs per call" % n)
+    sizes = [int(a) for a in sys.argv[1:]] or [200, 1000]
+    ks = [0.0, 0.3, 0.7, 0.75, 0.9089, 0.99, 1 - 1e-9, 1.0, 1 + 1e-9, 1.05, 1.2, 1.5, 3.0, 20.0]
+    head = "%6s %-12s %9s %9s %9s %7s %9s %9s" % ("n", "k", "scipy", "evaluate", "eval+dk",
+                                                 "ratio", "partials", "jacobian")
+    print("median µs of CPU time per call")
     print(head)
     print("-" * len(head))
-    for k in ks:
-        base = median_us(lambda: sps.ellipj(s, k * k)) if k <= 1 else float("nan")
-        jac = median_us(lambda: elliptic.jacobi(s, k))
-        zeta = median_us(lambda: basic_zeta(s, k))
-        part = median_us(lambda: basic_zeta_partials(s, k))
-        e = Elastica(k, -2.0, 4.0, 1.0, 0.3, 0.0, 0.0)
-        full = median_us(lambda: e.jacobian(t))
-        ratio = part / base if k <= 1 else float("nan")
-        print("%-12.10g %9.1f %9.1f %9.1f %9.1f %9.1f %8.2f" % (k, base, jac, zeta, part, full, ratio))
+    for n in sizes:
+        s = np.linspace(-4.0, 4.0, n)
+        t = np.linspace(0.0, 1.0, n)
+        for k in ks:
+            base = median_us(lambda: scipy_values(s, k)) if k < 1 else float("nan")
+            ev = median_us(lambda: elliptic.evaluate(s, k))
+            ev_dk = median_us(lambda: elliptic.evaluate(s, k, True))
+            part = median_us(lambda: basic_zeta_partials(s, k))
+            e = Elastica(k, -2.0, 4.0, 1.0, 0.3, 0.0, 0.0)
+            full = median_us(lambda: e.jacobian(t))
+            ratio = ev / base if k < 1 else float("nan")
+            print("%6d %-12.10g %9.1f %9.1f %9.1f %7.2f %9.1f %9.1f"
+                  % (n, k, base, ev, ev_dk, ratio, part, full))
 
 
 if __name__ == "__main__":
