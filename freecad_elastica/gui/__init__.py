@@ -1,4 +1,7 @@
-"""GUI side of the workbench: commands, task panel, view provider.
+"""GUI side of the workbench: commands, task panels, view providers.
+
+The fit task panel (``task_panel``) holds a mode box over two pages:
+``fit_page`` (one elastica) and ``piecewise_panel`` (a chain of elastica).
 
 Imported only when FreeCADGui is up; it calls the headless ``app`` package,
 never the other way round (except the view provider attached by ``app.api``

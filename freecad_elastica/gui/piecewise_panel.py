@@ -1,14 +1,16 @@
-"""Task panel of Fit Piecewise Elastica, and of editing an ElasticaPiecewise.
+"""The piecewise page of the fit task panel (resources/ui/piecewise_panel.ui).
 
-A piecewise fit can take a minute, so the panel fits when "Fit" is pressed
+Shown by Fit Piecewise Elastica, by the panel's mode box, and when editing a
+feature in piecewise mode (an ElasticaFit, or an older ElasticaPiecewise).
+A piecewise fit can take a minute, so the page fits when "Fit" is pressed
 (or on OK when it has not fitted yet), never on every change.  The pieces
 are drawn as a preview outside the document and listed in the segment
-table, which "Export" writes as CSV or JSON.  OK writes the objects in one
-undo transaction; editing a feature opens its transaction when the panel
-opens and Cancel aborts it.  Failures go to the panel and the report view.
+table, which "Export" writes as CSV or JSON.  The panel
+(task_panel.FitTaskPanel) owns the buttons and the transaction.
 """
 
 import html
+import math
 import traceback
 
 import numpy as np
@@ -16,10 +18,9 @@ import FreeCAD as App
 import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
-from ..app import piecewise_api, piecewise_feature, piecewise_fit, piecewise_input
+from ..app import piecewise_api, piecewise_fit, piecewise_input
 from . import coin_lines, resources
 
-CREATE = ("both", "sketch", "feature")
 #: table columns shown (the export writes all of them)
 SHOWN = ("index", "length", "k", "start_angle_deg", "end_angle_deg", "min_bend_radius",
          "inflection", "max_deviation")
@@ -51,28 +52,44 @@ class PiecewisePreview:
         self.node, self.graph = None, None
 
 
-class PiecewiseTaskPanel:
+def PiecewiseTaskPanel(source, subnames=(), feature=None):
+    """The fit task panel opened on its piecewise page (kept for older callers)."""
+    from .task_panel import FitTaskPanel
+    return FitTaskPanel(source, subnames, mode="piecewise", feature=feature)
+
+
+class PiecewisePage:
+    icon = "FitPiecewiseElastica"
+    title = "Fit Piecewise Elastica"
+
     def __init__(self, source, subnames=(), feature=None):
         self.source, self.subnames, self.feature = source, list(subnames), feature
         self.fit, self.fit_opts = None, None
         self.preview = PiecewisePreview()
         self.form = Gui.PySideUic.loadUi(resources.ui_file("piecewise_panel"))
-        self.form.setWindowIcon(QtGui.QIcon(resources.icon("FitPiecewiseElastica")))
-        opts = piecewise_fit.options() if feature is None else piecewise_feature.options_of(feature)
+        # a feature holds the piecewise options under its class's names (Proxy.piecewise)
+        self.props = getattr(getattr(feature, "Proxy", None), "piecewise", None)
+        opts = piecewise_fit.options() if feature is None else self.props.options_of(feature)
+        self.spline_tolerance = opts["spline_tolerance"]
         self.set_widgets(opts)
         what = ", ".join(self.subnames) if self.subnames else "all edges"
         self.form.sourceLabel.setText("Source: <b>%s</b> (%s)" % (html.escape(source.Label), what))
         if feature is not None:
-            self.form.setWindowTitle("Edit %s" % feature.Label)
             for name in ("createBox", "createLabel", "constructionBox"):
                 getattr(self.form, name).hide()
-            source.Document.openTransaction("Edit %s" % feature.Label)
-            fit = getattr(feature.Proxy, "fit", None)
-            if fit is not None:
+            fit = getattr(feature.Proxy, "last_pieces", None)
+            if hasattr(fit, "bsplines"):  # the feature's last piecewise fit, even in single mode
                 self.fit, self.fit_opts = fit, dict(fit.options)
                 self.show_result()
         self.form.fitButton.clicked.connect(self.refit)
         self.form.exportButton.clicked.connect(self.export)
+
+    # shown and hidden by the panel's mode box
+    def activate(self):
+        self.preview.show(self.fit)  # no fit here: it can take a minute, "Fit" starts it
+
+    def deactivate(self):
+        self.preview.clear()
 
     def set_widgets(self, opts):
         f = self.form
@@ -88,15 +105,13 @@ class PiecewiseTaskPanel:
 
     def options(self):
         f = self.form
-        spline = self.feature.SplineTolerance if self.feature is not None else \
-            piecewise_fit.DEFAULTS["spline_tolerance"]
         return piecewise_fit.options(
             tolerance=f.toleranceBox.value(),
             continuity=piecewise_fit.CONTINUITIES[f.continuityBox.currentIndex()],
             samples=f.samplesBox.value(), max_segments=f.maxSegmentsBox.value(),
             hold_ends=f.holdEndsBox.isChecked(), no_inflection=f.noInflectionBox.isChecked(),
             max_curvature=f.maxCurvatureBox.value(), max_length=f.maxLengthBox.value(),
-            spline_tolerance=spline, construction=f.constructionBox.isChecked())
+            spline_tolerance=self.spline_tolerance, construction=f.constructionBox.isChecked())
 
     def _same_fit(self, opts):
         if self.fit is None or self.fit_opts is None:
@@ -135,7 +150,8 @@ class PiecewiseTaskPanel:
         r = fit.result
         rows = [("pieces", "%d%s" % (len(r.segments), " (closed loop)" if fit.closed else "")),
                 ("continuity", r.continuity),
-                ("max deviation", "%.3e mm (tolerance %.3g)" % (r.max_distance, r.tolerance)),
+                ("max deviation", "%.3e mm (tolerance %.3g)" % (r.max_distance,
+                                                                fit.options["tolerance"])),
                 ("B-splines vs pieces", "%.3e mm" % max(fit.deviations)),
                 ("status", "converged" if r.converged else "not converged: " + r.message)]
         body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (html.escape(a), html.escape(b))
@@ -150,6 +166,8 @@ class PiecewiseTaskPanel:
         for i, row in enumerate(table.rows):
             for j, col in enumerate(SHOWN):
                 v = row.get(col)
+                if col == "k" and (v is None or v == math.inf):  # an arc (null in strict JSON)
+                    v = "∞ (arc)"
                 text = ("yes" if v else "no") if isinstance(v, bool) else \
                     ("%.6g" % v if isinstance(v, float) else ("" if v is None else str(v)))
                 widget.setItem(i, j, QtGui.QTableWidgetItem(text))
@@ -178,66 +196,21 @@ class PiecewiseTaskPanel:
             self.show_error("could not write %s: %s" % (path, exc))
             return None
 
-    def getStandardButtons(self):
-        buttons = QtGui.QDialogButtonBox.Ok | QtGui.QDialogButtonBox.Cancel
-        try:
-            return int(buttons)
-        except TypeError:  # PySide6 flags (FreeCAD 1.x with Qt 6)
-            return buttons.value
+    # writing (the panel chooses, by the createBox, and holds the transaction)
+    def write_sketch(self, fit):
+        return piecewise_api.write_piecewise_sketch(self.source.Document, fit)
 
-    def accept(self):
-        fit = self.current()
-        if fit is None:
-            return False  # the reason is on the panel; keep it open
-        try:
-            if self.feature is None:
-                self.created = self.create(fit)
-            else:
-                self.update_feature(fit)
-        except Exception as exc:
-            if self.feature is not None:
-                self.source.Document.abortTransaction()
-            App.Console.PrintError(traceback.format_exc())
-            self.show_error(str(exc))
-            return False
-        self.close()
-        return True
-
-    def reject(self):
-        if self.feature is not None:
-            self.source.Document.abortTransaction()
-            self.feature.recompute()
-        self.close()
-        return True
-
-    def close(self):
-        self.preview.clear()
-        Gui.Control.closeDialog()
-        if self.feature is not None and Gui.ActiveDocument is not None:
-            Gui.ActiveDocument.resetEdit()
-
-    def create(self, fit):
-        from ..app import api
-        doc = self.source.Document
-        choice = CREATE[self.form.createBox.currentIndex()]
-        made = []
-        with api.document_change(doc, "Fit Piecewise Elastica"):
-            if choice in ("both", "sketch"):
-                made.append(piecewise_api.write_piecewise_sketch(doc, fit))
-            if choice in ("both", "feature"):
-                made.append(piecewise_api.add_piecewise_feature(self.source, self.subnames, fit))
-        doc.recompute()
-        self.record_macro(choice, fit.options)
-        return made
+    def write_feature(self, fit):
+        return piecewise_api.add_piecewise_feature(self.source, self.subnames, fit)
 
     def update_feature(self, fit):
+        """Put the page's options and fit on the feature (ElasticaFit or ElasticaPiecewise)."""
         obj = self.feature
-        piecewise_feature.set_options(obj, fit.options)
-        fit.key = piecewise_feature.inputs_key(fit.sampled, piecewise_feature.options_of(obj))
-        fit.table_json = piecewise_fit.table_json(fit.result.table)
-        obj.Proxy.fit = fit
+        if "Mode" in obj.PropertiesList:
+            obj.Mode = "piecewise"
+        self.props.set_options(obj, fit.options)
+        obj.Proxy.adopt_pieces(obj, fit)
         obj.recompute()
-        self.source.Document.commitTransaction()
 
     def record_macro(self, choice, opts):
         record = getattr(Gui, "doCommandSkip", None) or (lambda line: App.Console.PrintLog(line + "\n"))

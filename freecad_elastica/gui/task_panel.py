@@ -1,145 +1,88 @@
-"""Task panel of Fit Elastica / Fit Discrete Elastica, and of editing an ElasticaFit.
+"""The fit task panel: Fit Elastica, Fit Discrete Elastica, Fit Piecewise Elastica, and
+editing an ElasticaFit (either mode) or an older ElasticaPiecewise.
 
-The panel fits as soon as it opens and after "Fit again"; the 3D view shows
-a preview that is not part of the document, so Cancel leaves nothing behind.
-OK writes the objects in one undo transaction.  Editing a feature opens the
-transaction when the panel opens; Cancel aborts it.  Every failure is shown
-in the panel (and the report view), never as a traceback dialog.
+A mode box on top chooses the page: one elastica (fit_page.SinglePage) or a
+chain of elastica (piecewise_panel.PiecewisePage); each page keeps its own
+options and fit, so switching back and forth loses nothing.  OK writes the
+objects of the page shown in one undo transaction; editing a feature opens
+the transaction when the panel opens and Cancel aborts it.  Every failure is
+shown in the page (and the report view), never as a traceback dialog.
 """
 
-import html
 import traceback
 
 import FreeCAD as App
 import FreeCADGui as Gui
-from PySide import QtCore, QtGui
+from PySide import QtGui
 
-from ..app import api, edges_in, fit_feature, fitting
-from . import preview, resources
+from ..app import api
+from . import fit_page, piecewise_panel, resources
 
+#: the entries of the panel's modeBox (resources/ui/fit_mode_panel.ui) and of each page's createBox
+MODES = ("single", "piecewise")
 CREATE = ("both", "sketch", "feature")
-#: options that change the fit itself (not only how it is written)
-FIT_KEYS = ("model", "samples", "tolerance", "fix_endpoints", "fix_tangents", "segments", "max_iter")
+
+
+def _is_legacy(feature):
+    """An ElasticaPiecewise: piecewise only, no Mode property."""
+    return feature is not None and "Mode" not in feature.PropertiesList
 
 
 class FitTaskPanel:
-    def __init__(self, source, subnames=(), model="continuous", feature=None):
-        self.source = source
-        self.subnames = list(subnames)
-        self.feature = feature
-        self.fit = None
-        self.fit_key = None
-        self.preview = preview.Preview()
-        self.form = Gui.PySideUic.loadUi(resources.ui_file("fit_panel"))
-        self.form.setWindowIcon(QtGui.QIcon(resources.icon(
-            "FitDiscreteElastica" if model == "discrete" else "FitElastica")))
-        opts = fitting.options(model=model) if feature is None else fit_feature.options_of(feature)
-        self.set_widgets(opts)
-        what = ", ".join(self.subnames) if self.subnames else "all edges"
-        self.form.sourceLabel.setText("Source: <b>%s</b> (%s)" % (html.escape(source.Label), what))
+    def __init__(self, source, subnames=(), model="continuous", feature=None, mode=None):
+        self.source, self.subnames, self.feature = source, list(subnames), feature
+        if mode is None:
+            mode = "piecewise" if _is_legacy(feature) else \
+                (feature.Mode if feature is not None else "single")
+        self.pages = {"piecewise": piecewise_panel.PiecewisePage(source, subnames, feature)}
+        if not _is_legacy(feature):
+            self.pages["single"] = fit_page.SinglePage(source, subnames, model, feature)
+        self.form = self._container()
         if feature is not None:
-            self.form.setWindowTitle("Edit %s" % feature.Label)
-            for name in ("createBox", "createLabel", "outputBox", "outputLabel", "constructionBox"):
-                getattr(self.form, name).hide()
-            vobj = feature.ViewObject
-            self.form.showCombBox.setChecked(bool(getattr(vobj, "ShowComb", False)))
-            self.form.showSourceCombBox.setChecked(bool(getattr(vobj, "ShowSourceComb", False)))
             source.Document.openTransaction("Edit %s" % feature.Label)
-        self.form.fitButton.clicked.connect(self.refit)
-        self.form.modelBox.currentIndexChanged.connect(self.model_changed)
-        self.form.showCombBox.toggled.connect(self.redraw)
-        self.form.showSourceCombBox.toggled.connect(self.redraw)
-        self.model_changed()
-        self.refit()
+        self.form.modeBox.setCurrentIndex(MODES.index(mode))
+        self.mode_changed()
+        self.form.modeBox.currentIndexChanged.connect(self.mode_changed)
 
-    # widgets <-> options
-    def set_widgets(self, opts):
-        f = self.form
-        f.modelBox.setCurrentIndex(fitting.MODELS.index(opts["model"]))
-        f.samplesBox.setValue(opts["samples"])
-        f.segmentsBox.setValue(opts["segments"])
-        f.toleranceBox.setValue(opts["tolerance"])
-        f.fixEndpointsBox.setChecked(opts["fix_endpoints"])
-        f.fixTangentsBox.setChecked(opts["fix_tangents"])
-        f.outputBox.setCurrentIndex(fitting.OUTPUTS.index(opts["output"]))
-        f.constructionBox.setChecked(opts["construction"])
+    def _container(self):
+        """Mode box over a stack of the pages' forms (every form from its .ui file: a
+        widget made in Python and deleted by the task dialog would leave a stale wrapper)."""
+        form = Gui.PySideUic.loadUi(resources.ui_file("fit_mode_panel"))
+        for mode in MODES:
+            if mode in self.pages:
+                form.stack.addWidget(self.pages[mode].form)
+        if len(self.pages) == 1:  # an ElasticaPiecewise has no single mode
+            form.modeBox.setEnabled(False)
+        return form
 
-    def options(self):
-        f = self.form
-        max_iter = self.feature.MaxIterations if self.feature is not None else 0
-        return fitting.options(
-            model=fitting.MODELS[f.modelBox.currentIndex()], samples=f.samplesBox.value(),
-            segments=f.segmentsBox.value(), tolerance=f.toleranceBox.value(),
-            fix_endpoints=f.fixEndpointsBox.isChecked(), fix_tangents=f.fixTangentsBox.isChecked(),
-            output=fitting.OUTPUTS[f.outputBox.currentIndex()],
-            construction=f.constructionBox.isChecked(), max_iter=max_iter)
+    @property
+    def mode(self):
+        return MODES[self.form.modeBox.currentIndex()]
 
-    def model_changed(self, *args):
-        discrete = self.form.modelBox.currentIndex() == fitting.MODELS.index("discrete")
-        self.form.segmentsBox.setEnabled(discrete)
-        if self.feature is None and discrete and self.form.outputBox.currentIndex() == 0:
-            # the polyline is the natural form of a discrete elastica
-            self.form.outputBox.setCurrentIndex(fitting.OUTPUTS.index("both"))
+    @property
+    def page(self):
+        return self.pages.get(self.mode)
 
-    # fitting
+    def mode_changed(self, *args):
+        if self.page is None:  # the single mode of an ElasticaPiecewise
+            self.form.modeBox.setCurrentIndex(MODES.index("piecewise"))
+            return
+        for page in self.pages.values():
+            if page is not self.page:
+                page.deactivate()
+        self.form.stack.setCurrentWidget(self.page.form)
+        title = ("Edit %s" % self.feature.Label) if self.feature is not None else self.page.title
+        self.form.setWindowTitle(title)
+        self.form.setWindowIcon(QtGui.QIcon(resources.icon(self.page.icon)))
+        self.page.activate()
+
+    # what tests and macros reach for
+    @property
+    def fit(self):
+        return self.page.fit
+
     def refit(self):
-        """Fit with the current options; show the result or the reason it failed."""
-        opts = self.options()
-        self.fit, self.fit_key = None, None
-        QtGui.QApplication.setOverrideCursor(QtCore.Qt.WaitCursor)
-        try:
-            curve = edges_in.planar_curve(self.source, self.subnames, opts["samples"])
-            self.fit = fitting.fit_planar(curve, opts)
-            self.fit_key = tuple(opts[k] for k in FIT_KEYS)
-            self.show_result()
-        except ValueError as exc:  # FitInputError, ElasticaError: the user can fix these
-            self.show_error(str(exc))
-        except Exception as exc:  # a bug: report it, but keep the panel usable
-            App.Console.PrintError(traceback.format_exc())
-            self.show_error("unexpected error (details in the report view): %s" % exc)
-        finally:
-            QtGui.QApplication.restoreOverrideCursor()
-        self.redraw()
-        return self.fit is not None
-
-    def current(self):
-        """The fit for the current options, fitting again if they changed."""
-        opts = self.options()
-        if self.fit is None or self.fit_key != tuple(opts[k] for k in FIT_KEYS):
-            if not self.refit():
-                return None
-        self.fit.options = opts  # output form and construction may have changed
-        return self.fit
-
-    def redraw(self, *args):
-        self.preview.show(self.fit, self.form.showCombBox.isChecked(),
-                          self.form.showSourceCombBox.isChecked())
-
-    def show_result(self):
-        v = self.fit.values()
-        k = "∞ (circular arc)" if v["Kind"] == "arc" else "%.6g" % v["k"]
-        discrete = v["Kind"] == "discrete"
-        rows = [("kind", v["Kind"]), ("k", k)]
-        if discrete:
-            rows += [("h", "%.6g mm" % v["h"]), ("z", "%.6g" % v["z"]), ("q", "%.6g" % v["q"])]
-        else:
-            rows += [("s0", "%.6g" % v["s0"]), ("ℓ", "%.6g" % v["ell"]), ("S", "%.6g mm" % v["S"])]
-        rows += [("φ", "%.6g rad" % v["phi"]), ("x0, y0", "%.6g, %.6g mm" % (v["x0"], v["y0"])),
-                 ("length", "%.6g mm" % v["Length"])]
-        rows += [(r, "%.3e" % v[r]) for r in ("R1", "R2", "R3", "R4")]
-        spline = ("B-spline vs polyline", "%.3e mm" % v["Deviation"]) if discrete else \
-            ("B-spline deviation", "%.3e mm (tolerance %.3g)" % (v["Deviation"],
-                                                                 self.fit.options["tolerance"]))
-        rows += [("samples → fit", "%.3e mm" % v["FitDistance"]), spline,
-                 ("iterations", "%d%s" % (v["Iterations"], "" if v["Converged"] else " (not converged)"))]
-        body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (html.escape(a), html.escape(b))
-                       for a, b in rows)
-        self.form.resultsLabel.setText("<table>%s</table>" % body)
-
-    def show_error(self, message):
-        App.Console.PrintError("Elastica: %s\n" % message)
-        self.form.resultsLabel.setText(
-            "<span style='color:#b00020'><b>Cannot fit:</b> %s</span>" % html.escape(message))
+        return self.page.refit()
 
     # buttons
     def getStandardButtons(self):
@@ -150,22 +93,39 @@ class FitTaskPanel:
             return buttons.value
 
     def accept(self):
-        fit = self.current()
+        page = self.page
+        fit = page.current()
         if fit is None:
-            return False  # the reason is on the panel; keep it open
+            return False  # the reason is on the page; keep the panel open
+        doc = self.source.Document
         try:
             if self.feature is None:
-                self.created = self.create(fit)
+                self.created = self.create(page, fit)
             else:
-                self.update_feature(fit)
+                page.update_feature(fit)
+                doc.commitTransaction()
         except Exception as exc:
             if self.feature is not None:
-                self.source.Document.abortTransaction()
+                doc.abortTransaction()
             App.Console.PrintError(traceback.format_exc())
-            self.show_error(str(exc))
+            page.show_error(str(exc))
             return False
         self.close()
         return True
+
+    def create(self, page, fit):
+        """Write what the page's createBox asks for: one undo transaction."""
+        doc = self.source.Document
+        choice = CREATE[page.form.createBox.currentIndex()]
+        made = []
+        with api.document_change(doc, page.title):
+            if choice in ("both", "sketch"):
+                made.append(page.write_sketch(fit))
+            if choice in ("both", "feature"):
+                made.append(page.write_feature(fit))
+        doc.recompute()
+        page.record_macro(choice, fit.options)
+        return made
 
     def reject(self):
         if self.feature is not None:
@@ -175,50 +135,8 @@ class FitTaskPanel:
         return True
 
     def close(self):
-        self.preview.clear()
+        for page in self.pages.values():
+            page.deactivate()
         Gui.Control.closeDialog()
         if self.feature is not None and Gui.ActiveDocument is not None:
             Gui.ActiveDocument.resetEdit()
-
-    def create(self, fit):
-        """Write the objects chosen in the panel: one undo transaction."""
-        doc = self.source.Document
-        choice = CREATE[self.form.createBox.currentIndex()]
-        made = []
-        with api.document_change(doc, "Fit Elastica"):
-            if choice in ("both", "sketch"):
-                made.append(api.write_fit_sketch(doc, fit))
-            if choice in ("both", "feature"):
-                obj = api.add_fit_feature(self.source, self.subnames, fit)
-                obj.ViewObject.ShowComb = self.form.showCombBox.isChecked()
-                obj.ViewObject.ShowSourceComb = self.form.showSourceCombBox.isChecked()
-                made.append(obj)
-        doc.recompute()
-        self.record_macro(choice, fit.options)
-        return made
-
-    def update_feature(self, fit):
-        obj = self.feature
-        fit_feature.set_options(obj, fit.options)
-        obj.Proxy.cache = (obj.Proxy.inputs_key(obj, fit.sampled, fit_feature.options_of(obj)), fit)
-        obj.ViewObject.ShowComb = self.form.showCombBox.isChecked()
-        obj.ViewObject.ShowSourceComb = self.form.showSourceCombBox.isChecked()
-        obj.recompute()
-        self.source.Document.commitTransaction()
-
-    def record_macro(self, choice, opts):
-        """Macro lines that redo what OK did (recorded, not run again)."""
-        # FreeCAD 1.0 records without running again; 0.20 lacks doCommandSkip, so
-        # there the equivalent console lines go to the report view's log
-        record = getattr(Gui, "doCommandSkip", None) or (lambda line: App.Console.PrintLog(line + "\n"))
-        src = "App.getDocument(%r).getObject(%r)" % (self.source.Document.Name, self.source.Name)
-        args = ", ".join("%s=%r" % (k, opts[k]) for k in sorted(opts) if opts[k] != fitting.DEFAULTS[k])
-        args = (", " + args) if args else ""
-        record("import freecad_elastica")
-        if choice in ("both", "sketch"):
-            record("freecad_elastica.fit_sketch(%s, edges=%r%s)" % (src, self.subnames, args))
-        if choice in ("both", "feature"):
-            fit_args = ", ".join("%s=%r" % (k, opts[k]) for k in sorted(opts)
-                                 if k in FIT_KEYS and opts[k] != fitting.DEFAULTS[k])
-            record("freecad_elastica.make_fit(%s, %r%s)" % (src, self.subnames,
-                                                            (", " + fit_args) if fit_args else ""))

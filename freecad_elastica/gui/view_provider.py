@@ -6,7 +6,7 @@ Keep the module path and class name: saved documents name them.
 import FreeCAD as App
 import FreeCADGui as Gui
 
-from ..app import comb, edges_in
+from ..app import comb, edges_in, piecewise_input
 from . import coin_lines
 from .view_base import EditableViewProvider, source_link
 
@@ -73,7 +73,7 @@ class ViewProviderElasticaFit(EditableViewProvider):
                 root.addChild(coin_lines.polylines_node(c.polylines(), COMB_COLOR, 1.2))
             if vobj.ShowSourceComb:
                 # after reopening there is no fit in memory yet: read the source's edges
-                sampled = fit.sampled if fit else edges_in.planar_curve(
+                sampled = fit.sampled if fit else piecewise_input.planar_curve(
                     obj.Source[0], tuple(obj.Source[1] or ()), edges_in.MIN_SAMPLES)
                 c = comb.edges_comb(sampled.chain, obj.Placement, teeth, vobj.CombScale)
                 root.addChild(coin_lines.polylines_node(c.polylines(), SOURCE_COMB_COLOR, 1.0))

@@ -2,8 +2,9 @@
 
 Runs both commands from a selection, presses the panels' buttons (Fit,
 Export, OK), checks the objects and their geometry (joins on the written
-B-splines, ends and end directions of the designed curve), then saves
-screenshots.  Writes result_piecewise_design.json and exits with 0 only
+B-splines, ends and end directions of the designed curve), edits the
+ElasticaFit through both modes of its panel (undo and redo included) and an
+older ElasticaPiecewise, then saves screenshots.  Writes result_piecewise_design.json and exits with 0 only
 when every check passed.
 """
 
@@ -100,8 +101,8 @@ def piecewise(doc):
     check("piecewise: panel closed", panel("ElasticaPiecewisePanel")[0] is None)
     new = [doc.getObject(n) for n in set(o.Name for o in doc.Objects) - names]
     sketches = [o for o in new if o.TypeId == "Sketcher::SketchObject"]
-    feats = [o for o in new if type(getattr(o, "Proxy", None)).__name__ == "ElasticaPiecewise"]
-    check("piecewise: one sketch and one feature", len(sketches) == 1 and len(feats) == 1,
+    feats = [o for o in new if type(getattr(o, "Proxy", None)).__name__ == "ElasticaFit"]
+    check("piecewise: one sketch and one ElasticaFit", len(sketches) == 1 and len(feats) == 1,
           [o.Name for o in new])
     check("piecewise: one undo step", doc.UndoCount == undo + 1, doc.UndoCount - undo)
     check("piecewise: source unchanged", support.sketch_state(sk) == before)
@@ -116,25 +117,98 @@ def piecewise(doc):
              for a, b in zip(geos[:-1], geos[1:])]
     check("piecewise: joins coincident and tangent", max(gaps) < 1e-9 and max(turns) < 1e-9,
           (max(gaps), max(turns)))
-    check("piecewise: tangent constraints at the joins",
-          [c.Type for c in out.Constraints] == ["Tangent"] * (rows - 1))
+    check("piecewise: endpoint tangent constraints at the joins",
+          [(c.Type, c.First, c.FirstPos, c.Second, c.SecondPos) for c in out.Constraints]
+          == [("Tangent", i, 2, i + 1, 1) for i in range(rows - 1)])
     feat = feats[0]
-    check("piecewise: feature ok", feat.Status.startswith("ok") and feat.Pieces == rows,
-          feat.Status)
+    check("piecewise: feature in piecewise mode", feat.Mode == "piecewise"
+          and feat.Status.startswith("ok") and feat.Pieces == rows, (feat.Mode, feat.Status))
     check("piecewise: view provider", type(feat.ViewObject.Proxy).__name__
-          == "ViewProviderElasticaPiecewise")
-    # editing the feature: the panel shows its pieces without fitting again; OK keeps them
+          == "ViewProviderElasticaFit")
+    edit_modes(doc, feat, rows)
+    legacy(doc, feat, rows)
+    return sk
+
+
+def mode_box():
+    from PySide import QtGui
+    boxes = [b for b in Gui.getMainWindow().findChildren(QtGui.QComboBox, "modeBox")
+             if b.isVisible()]
+    return boxes[0] if boxes else None
+
+
+def edit_modes(doc, feat, rows):
+    """Edit the ElasticaFit: the panel offers the mode; each mode shows its page."""
+    from PySide import QtGui
     Gui.Selection.clearSelection()
     Gui.ActiveDocument.setEdit(feat.Name, 0)
     settle()
+    box = mode_box()
+    check("mode: edit panel offers the mode, piecewise chosen",
+          box is not None and box.isEnabled() and box.currentIndex() == 1)
     form, buttons = panel("ElasticaPiecewisePanel")
     shown = form.findChild(QtGui.QTableWidget, "segmentTable").rowCount() if form else -1
-    check("piecewise: edit panel shows the pieces", shown == rows, shown)
-    form.findChild(QtGui.QCheckBox, "noInflectionBox").setChecked(False)
+    check("mode: edit panel shows the pieces", shown == rows, shown)
+    Gui.SendMsgToActiveView("ViewFit")
+    settle()
+    Gui.getMainWindow().grab().save(os.path.join(OUT, "fit_panel_piecewise_mode.png"))
+    box.setCurrentIndex(0)  # single: that page fits at once
+    settle()
+    single, _ = panel("ElasticaFitPanel")
+    text = single.findChild(QtGui.QLabel, "resultsLabel").text() if single else ""
+    check("mode: single page shown and fitted", single is not None
+          and panel("ElasticaPiecewisePanel")[0] is None and "R4" in text, text[:60])
+    Gui.getMainWindow().grab().save(os.path.join(OUT, "fit_panel_single_mode.png"))
+    undo = doc.UndoCount
     press(buttons, "Ok")
-    check("piecewise: edit applied", panel("ElasticaPiecewisePanel")[0] is None
-          and feat.Status.startswith("ok") and feat.Pieces == rows, feat.Status)
-    return sk
+    check("mode: OK in single mode", feat.Mode == "single" and feat.Kind != "piecewise"
+          and feat.Pieces == 0 and len(feat.Shape.Edges) == 1, (feat.Mode, feat.Kind, feat.Status))
+    check("mode: the edit is one undo step", doc.UndoCount == undo + 1, doc.UndoCount - undo)
+    # back to piecewise: the pieces are still known, the table shows without fitting
+    Gui.ActiveDocument.setEdit(feat.Name, 0)
+    settle()
+    mode_box().setCurrentIndex(1)
+    settle()
+    form, buttons = panel("ElasticaPiecewisePanel")
+    shown = form.findChild(QtGui.QTableWidget, "segmentTable").rowCount() if form else -1
+    check("mode: piecewise page keeps the pieces", shown == rows, shown)
+    press(buttons, "Ok")
+    check("mode: OK in piecewise mode", feat.Mode == "piecewise" and feat.Pieces == rows
+          and len(feat.Shape.Edges) == rows, (feat.Mode, feat.Status))
+    doc.undo()
+    doc.recompute()
+    check("mode: undo goes back to single", feat.Mode == "single" and feat.Pieces == 0,
+          (feat.Mode, feat.Pieces))
+    doc.redo()
+    doc.recompute()
+    check("mode: redo goes to piecewise", feat.Mode == "piecewise" and feat.Pieces == rows,
+          (feat.Mode, feat.Pieces, feat.Status))
+
+
+def legacy(doc, feat, rows):
+    """An ElasticaPiecewise (older documents) still recomputes and edits, piecewise only."""
+    from PySide import QtGui
+    from freecad_elastica.app import piecewise_feature
+    from freecad_elastica.gui import piecewise_view
+    old = doc.addObject("Part::FeaturePython", "ElasticaPiecewise")
+    piecewise_feature.ElasticaPiecewise(old)
+    piecewise_view.ViewProviderElasticaPiecewise(old.ViewObject)
+    old.Source = feat.Source
+    piecewise_feature.set_options(old, feat.Proxy.piecewise.options_of(feat))
+    for name in ("PiecesData", "InputsKey", "SegmentTable"):  # as saved: no refit needed
+        setattr(old, name, getattr(feat, name))
+    doc.recompute()
+    check("legacy: ElasticaPiecewise recomputes", old.Status.startswith("ok")
+          and old.Pieces == rows, old.Status)
+    Gui.ActiveDocument.setEdit(old.Name, 0)
+    settle()
+    box = mode_box()
+    form, buttons = panel("ElasticaPiecewisePanel")
+    check("legacy: piecewise page only", form is not None and box is not None
+          and not box.isEnabled())
+    press(buttons, "Ok")
+    check("legacy: edit applied", panel("ElasticaPiecewisePanel")[0] is None
+          and old.Status.startswith("ok") and old.Pieces == rows, old.Status)
 
 
 def between_ends(doc):

@@ -1,0 +1,184 @@
+"""The single-elastica page of the fit task panel (resources/ui/fit_panel.ui).
+
+It fits as soon as it is shown and after "Fit again"; the 3D view shows a
+preview that is not part of the document, so Cancel leaves nothing behind.
+The panel (task_panel.FitTaskPanel) owns the buttons and the transaction.
+"""
+
+import html
+import traceback
+
+import FreeCAD as App
+import FreeCADGui as Gui
+from PySide import QtCore, QtGui
+
+from ..app import api, edges_in, fit_feature, fitting
+from . import preview, resources
+
+#: options that change the fit itself (not only how it is written)
+FIT_KEYS = ("model", "samples", "tolerance", "fix_endpoints", "fix_tangents", "segments", "max_iter")
+
+
+class SinglePage:
+    icon = "FitElastica"
+    title = "Fit Elastica"
+
+    def __init__(self, source, subnames, model="continuous", feature=None):
+        self.source, self.subnames, self.feature = source, list(subnames), feature
+        self.fit, self.fit_key = None, None
+        self.preview = preview.Preview()
+        self.form = Gui.PySideUic.loadUi(resources.ui_file("fit_panel"))
+        if model == "discrete":
+            self.icon, self.title = "FitDiscreteElastica", "Fit Discrete Elastica"
+        opts = fitting.options(model=model) if feature is None else fit_feature.options_of(feature)
+        self.set_widgets(opts)
+        what = ", ".join(self.subnames) if self.subnames else "all edges"
+        self.form.sourceLabel.setText("Source: <b>%s</b> (%s)" % (html.escape(source.Label), what))
+        if feature is not None:
+            for name in ("createBox", "createLabel", "outputBox", "outputLabel", "constructionBox"):
+                getattr(self.form, name).hide()
+            vobj = feature.ViewObject
+            self.form.showCombBox.setChecked(bool(getattr(vobj, "ShowComb", False)))
+            self.form.showSourceCombBox.setChecked(bool(getattr(vobj, "ShowSourceComb", False)))
+        self.form.fitButton.clicked.connect(self.refit)
+        self.form.modelBox.currentIndexChanged.connect(self.model_changed)
+        self.form.showCombBox.toggled.connect(self.redraw)
+        self.form.showSourceCombBox.toggled.connect(self.redraw)
+        self.model_changed()
+
+    # widgets <-> options
+    def set_widgets(self, opts):
+        f = self.form
+        f.modelBox.setCurrentIndex(fitting.MODELS.index(opts["model"]))
+        f.samplesBox.setValue(opts["samples"])
+        f.segmentsBox.setValue(opts["segments"])
+        f.toleranceBox.setValue(opts["tolerance"])
+        f.fixEndpointsBox.setChecked(opts["fix_endpoints"])
+        f.fixTangentsBox.setChecked(opts["fix_tangents"])
+        f.outputBox.setCurrentIndex(fitting.OUTPUTS.index(opts["output"]))
+        f.constructionBox.setChecked(opts["construction"])
+
+    def options(self):
+        f = self.form
+        max_iter = self.feature.MaxIterations if self.feature is not None else 0
+        return fitting.options(
+            model=fitting.MODELS[f.modelBox.currentIndex()], samples=f.samplesBox.value(),
+            segments=f.segmentsBox.value(), tolerance=f.toleranceBox.value(),
+            fix_endpoints=f.fixEndpointsBox.isChecked(), fix_tangents=f.fixTangentsBox.isChecked(),
+            output=fitting.OUTPUTS[f.outputBox.currentIndex()],
+            construction=f.constructionBox.isChecked(), max_iter=max_iter)
+
+    def model_changed(self, *args):
+        discrete = self.form.modelBox.currentIndex() == fitting.MODELS.index("discrete")
+        self.form.segmentsBox.setEnabled(discrete)
+        if self.feature is None and discrete and self.form.outputBox.currentIndex() == 0:
+            # the polyline is the natural form of a discrete elastica
+            self.form.outputBox.setCurrentIndex(fitting.OUTPUTS.index("both"))
+
+    # shown and hidden by the panel's mode box
+    def activate(self):
+        """A single fit takes a second or two: fit at once when the page is shown."""
+        if self.fit is None:
+            self.refit()
+        else:
+            self.redraw()
+
+    def deactivate(self):
+        self.preview.clear()
+
+    # fitting
+    def refit(self):
+        """Fit with the current options; show the result or the reason it failed."""
+        opts = self.options()
+        self.fit, self.fit_key = None, None
+        QtGui.QApplication.setOverrideCursor(QtCore.Qt.WaitCursor)
+        try:
+            curve = edges_in.planar_curve(self.source, self.subnames, opts["samples"])
+            self.fit = fitting.fit_planar(curve, opts)
+            self.fit_key = tuple(opts[k] for k in FIT_KEYS)
+            self.show_result()
+        except ValueError as exc:  # FitInputError, ElasticaError: the user can fix these
+            self.show_error(str(exc))
+        except Exception as exc:  # a bug: report it, but keep the panel usable
+            App.Console.PrintError(traceback.format_exc())
+            self.show_error("unexpected error (details in the report view): %s" % exc)
+        finally:
+            QtGui.QApplication.restoreOverrideCursor()
+        self.redraw()
+        return self.fit is not None
+
+    def current(self):
+        """The fit for the current options, fitting again if they changed."""
+        opts = self.options()
+        if self.fit is None or self.fit_key != tuple(opts[k] for k in FIT_KEYS):
+            if not self.refit():
+                return None
+        self.fit.options = opts  # output form and construction may have changed
+        return self.fit
+
+    def redraw(self, *args):
+        self.preview.show(self.fit, self.form.showCombBox.isChecked(),
+                          self.form.showSourceCombBox.isChecked())
+
+    def show_result(self):
+        v = self.fit.values()
+        k = "∞ (circular arc)" if v["Kind"] == "arc" else "%.6g" % v["k"]
+        discrete = v["Kind"] == "discrete"
+        rows = [("kind", v["Kind"]), ("k", k)]
+        if discrete:
+            rows += [("h", "%.6g mm" % v["h"]), ("z", "%.6g" % v["z"]), ("q", "%.6g" % v["q"])]
+        else:
+            rows += [("s0", "%.6g" % v["s0"]), ("ℓ", "%.6g" % v["ell"]), ("S", "%.6g mm" % v["S"])]
+        rows += [("φ", "%.6g rad" % v["phi"]), ("x0, y0", "%.6g, %.6g mm" % (v["x0"], v["y0"])),
+                 ("length", "%.6g mm" % v["Length"])]
+        rows += [(r, "%.3e" % v[r]) for r in ("R1", "R2", "R3", "R4")]
+        spline = ("B-spline vs polyline", "%.3e mm" % v["Deviation"]) if discrete else \
+            ("B-spline deviation", "%.3e mm (tolerance %.3g)" % (v["Deviation"],
+                                                                 self.fit.options["tolerance"]))
+        rows += [("samples → fit", "%.3e mm" % v["FitDistance"]), spline,
+                 ("iterations", "%d%s" % (v["Iterations"], "" if v["Converged"] else " (not converged)"))]
+        body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (html.escape(a), html.escape(b))
+                       for a, b in rows)
+        self.form.resultsLabel.setText("<table>%s</table>" % body)
+
+    def show_error(self, message):
+        App.Console.PrintError("Elastica: %s\n" % message)
+        self.form.resultsLabel.setText(
+            "<span style='color:#b00020'><b>Cannot fit:</b> %s</span>" % html.escape(message))
+
+    # writing (the panel chooses, by the createBox, and holds the transaction)
+    def write_sketch(self, fit):
+        return api.write_fit_sketch(self.source.Document, fit)
+
+    def write_feature(self, fit):
+        obj = api.add_fit_feature(self.source, self.subnames, fit)
+        obj.ViewObject.ShowComb = self.form.showCombBox.isChecked()
+        obj.ViewObject.ShowSourceComb = self.form.showSourceCombBox.isChecked()
+        return obj
+
+    def update_feature(self, fit):
+        obj = self.feature
+        if "Mode" in obj.PropertiesList:
+            obj.Mode = "single"
+        fit_feature.set_options(obj, fit.options)
+        obj.Proxy.cache = (obj.Proxy.inputs_key(obj, fit.sampled, fit_feature.options_of(obj)), fit)
+        obj.ViewObject.ShowComb = self.form.showCombBox.isChecked()
+        obj.ViewObject.ShowSourceComb = self.form.showSourceCombBox.isChecked()
+        obj.recompute()
+
+    def record_macro(self, choice, opts):
+        """Macro lines that redo what OK did (recorded, not run again)."""
+        # FreeCAD 1.0 records without running again; 0.20 lacks doCommandSkip, so
+        # there the equivalent console lines go to the report view's log
+        record = getattr(Gui, "doCommandSkip", None) or (lambda line: App.Console.PrintLog(line + "\n"))
+        src = "App.getDocument(%r).getObject(%r)" % (self.source.Document.Name, self.source.Name)
+        args = ", ".join("%s=%r" % (k, opts[k]) for k in sorted(opts) if opts[k] != fitting.DEFAULTS[k])
+        args = (", " + args) if args else ""
+        record("import freecad_elastica")
+        if choice in ("both", "sketch"):
+            record("freecad_elastica.fit_sketch(%s, edges=%r%s)" % (src, self.subnames, args))
+        if choice in ("both", "feature"):
+            fit_args = ", ".join("%s=%r" % (k, opts[k]) for k in sorted(opts)
+                                 if k in FIT_KEYS and opts[k] != fitting.DEFAULTS[k])
+            record("freecad_elastica.make_fit(%s, %r%s)" % (src, self.subnames,
+                                                            (", " + fit_args) if fit_args else ""))
