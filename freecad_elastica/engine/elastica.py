@@ -68,7 +68,11 @@ def basic_zeta_partials(s, k):
     2(1 - cn) - 2k ∂cn/∂k), with the partials from :func:`.elliptic.evaluate`.
     """
     s = _flat(s)
-    ev = evaluate(s, k, True)
+    return _zeta_partials_from(evaluate(s, k, True), s, k)
+
+
+def _zeta_partials_from(ev, s, k):
+    """:func:`basic_zeta_partials` from an Evaluation with k-derivatives."""
     one_cn = 1.0 - ev.cn
     zeta = _stack(2.0 * ev.e - s, (2.0 * k) * one_cn)
     dn = ev.dn
@@ -198,22 +202,38 @@ class Elastica:
 
     # ------------------------------------------------------- the basic curve
     # CircularArc overrides these five; everything below is written in them.
+    def _evaluation(self, s, want_dk):
+        """evaluate(s, k), reusing the last result for the same k and s.
+
+        Callers ask for points, velocity and curvature (or the three
+        Jacobians) at the same parameters in turn; one Jacobi evaluation
+        serves them all.  A result with k-derivatives serves a request
+        without.  The key is compared by value, so mutating t is harmless.
+        """
+        last = getattr(self, "_last_evaluation", None)
+        if (last is not None and last[0] == self.k and (last[2] or not want_dk)
+                and last[1].shape == s.shape and np.array_equal(last[1], s)):
+            return last[3]
+        ev = evaluate(s, self.k, want_dk)
+        self._last_evaluation = (self.k, s.copy(), want_dk, ev)
+        return ev
+
     def _zeta(self, s):
-        ev = evaluate(s, self.k)
-        return _stack(2.0 * ev.e - s, 2.0 * self.k * (1.0 - ev.cn))
+        ev = self._evaluation(s, False)
+        return _stack(2.0 * ev.e - s, (2.0 * self.k) * (1.0 - ev.cn))
 
     def _zeta_partials(self, s):
-        return basic_zeta_partials(s, self.k)
+        return _zeta_partials_from(self._evaluation(s, True), s, self.k)
 
     def _zeta_velocity(self, s):
         """ζ'(s) = (2dn² - 1, 2k sn dn) (Appendix B), without the k-derivatives."""
-        ev = evaluate(s, self.k)
+        ev = self._evaluation(s, False)
         return _stack(2.0 * (ev.dn * ev.dn) - 1.0, (2.0 * self.k) * (ev.sn * ev.dn))
 
     def _curvature_parts(self, s, want_dk):
         """Basic curvature 2k·cn, its s-derivative, and (if asked) ∂/∂k."""
         k = self.k
-        ev = evaluate(s, k, want_dk)
+        ev = self._evaluation(s, want_dk)
         kap = 2.0 * k * ev.cn
         kap_s = -2.0 * k * ev.sn * ev.dn
         kap_k = 2.0 * ev.cn + 2.0 * k * ev.cn_k if want_dk else None
@@ -222,7 +242,7 @@ class Elastica:
     def _angle_parts(self, s, want_dk):
         """Basic tangent angle θ(s), and (if asked) ∂θ/∂k and θ'(s)."""
         k = self.k
-        ev = evaluate(s, k, want_dk)
+        ev = self._evaluation(s, want_dk)
         if not want_dk:
             return 2.0 * _basic_half_angle(ev, k), None, None
         return basic_theta(ev, k)

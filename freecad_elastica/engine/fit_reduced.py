@@ -28,6 +28,8 @@ turning constraint counts whole turns: a blade that turns 2π + δ is not
 confused with one that turns δ.
 """
 
+import math
+
 import numpy as np
 
 from .elastica import Elastica, basic_theta, basic_zeta_partials
@@ -132,17 +134,18 @@ class ReducedProblem:
 
     # -- evaluation ---------------------------------------------------------
     def _evaluate(self, q):
-        q = np.asarray(q, dtype=float)
-        if self._cache_q is not None and np.array_equal(q, self._cache_q):
+        key = tuple(np.asarray(q, dtype=float).tolist())  # plain floats: cheap to compare
+        if key == self._cache_q:
             return self._cache
         self.evaluations += 1
-        if not np.all(np.isfinite(q)):  # a wild trial step: report it as hopeless
+        k, s0, ell = key
+        if not (math.isfinite(k) and math.isfinite(s0) and math.isfinite(ell)):
+            # a wild trial step: report it as hopeless
             out = {"F": np.inf, "grad": np.zeros(3), "a": 0.0, "b": 0.0,
                    "dr": np.zeros((len(self.tau), 3)), "theta": np.zeros(2),
                    "dtheta0": np.zeros(3), "dtheta1": np.zeros(3), "da": np.zeros(3)}
-            self._cache_q, self._cache = q.copy(), out
+            self._cache_q, self._cache = key, out
             return out
-        k, s0, ell = q
         n = len(self.tau)
         s = s0 + ell * self._tau_ends
         Z, Zs, Zk, ang = shape_partials(s, k, 2 if "tangents" in self.mode else 0)
@@ -160,7 +163,7 @@ class ReducedProblem:
             out["dtheta1"] = np.array([thk[1], ths[1], ths[1]])
         with np.errstate(all="ignore"):  # degenerate q (a chord of zero length) gives inf/NaN,
             getattr(self, "_solve_" + self.mode.replace("+", "_"))(out, ell)  # SLSQP backs off
-        self._cache_q, self._cache = q.copy(), out
+        self._cache_q, self._cache = key, out
         return out
 
     def _finish(self, out, a, b, dr):

@@ -319,3 +319,19 @@ def test_fit_shape_partials_from_one_evaluation():
                       np.zeros(2)) < 1e-6
         if k != 0.0:
             assert relerr(thk, (theta(ends, k + hk) - theta(ends, k - hk)) / (2 * hk)) < 1e-6
+
+
+def test_reused_evaluation_follows_parameter_and_k_changes():
+    """points/velocity/curvature share one Jacobi evaluation per (k, s); changing
+    t in place or the modulus must give fresh values (compared with a new object)."""
+    e = Elastica(0.7, 0.1, 2.0, 1.3, 0.2, 0.5, -0.4)
+    t = np.linspace(0, 1, 11)
+    first = e.points(t)
+    t += 0.01
+    assert np.array_equal(e.points(t), Elastica(*e.params).points(t))
+    assert not np.allclose(first, e.points(t))
+    e.k = 1.3
+    fresh = Elastica(*e.params)
+    for name in ("curvature", "velocity", "jacobian", "tangent_angle", "tangent_angle_jacobian",
+                 "curvature_jacobian", "points"):
+        assert np.array_equal(getattr(e, name)(t), getattr(fresh, name)(t)), name
