@@ -1,9 +1,10 @@
 """The twelve cubic Béziers (issue 2): fit converges in every mode and finds the best elastica.
 
 "Best" is checked against an exhaustive multi-start search: the same local
-solver started from a grid over the shape space (k, s0, ℓ), taking the
-smallest objective found.  The default ``fit`` must be at least as good
-(to a relative 1e-6) as that search.
+solver started from every point of a grid over the shape space (k, s0, ℓ),
+taking the smallest objective found.  The default ``fit`` must be at least
+as good (to a relative 1e-6 in F) as that search.  A subset of cases runs
+here (GLOBAL_CASES); ``bench/global_check.py`` prints all 36.
 """
 
 import numpy as np
@@ -31,12 +32,33 @@ def _grid_shapes():
     return shapes
 
 
-def exhaustive_objective(pts, mode):
-    """Smallest objective over a multi-start of the reduced local solver.
+def as_good(f_fit, f_search, length):
+    """fit's F within a relative 1e-6 of the search's (an absolute floor of R4 ~ 1e-10).
 
-    Every grid start gets a full local SLSQP solve of the reduced problem;
-    the best of them then gets the same parameter correction and polish as
-    the default fit, so the two objectives are the same measure.
+    The floor 1e-20·L³ is far below the smallest F of the twelve Béziers
+    (~4e-16·L³, nearly-straight-arc), so it never decides a case.  The
+    relative 1e-6 is close to what rounding allows on nearly straight input:
+    there the distances are ~1e-6·L, so curves that agree to 1e-11·L (e.g.
+    one shape reached as (k, s0, ℓ) and as (k, 2K − s0, −ℓ)) already differ
+    by ~1e-6 in F (nearly-straight, ends: +9e-7 in bench/global_check.py).
+    """
+    return f_fit <= f_search * (1 + 1e-6) + 1e-20 * length ** 3
+
+
+#: how many of the best grid solutions get the refinement and polish
+N_FINISHED = 5
+
+
+def exhaustive_objective(pts, mode):
+    """Smallest objective over a multi-start of the local solver from every grid shape.
+
+    Every one of the 81 grid starts gets a full local SLSQP solve (400
+    evaluations) of the reduced problem; the best ``N_FINISHED`` of them then
+    get the same refinement and polish as the default fit
+    (``continuous_fit.finish_start``), and each is scored by the same
+    measure as fit's result (``_choose``: F with every sample paired with
+    its foot point, the §4 arc-length weights, in the input's units), so the
+    two objectives — and R4 = sqrt(2F/L³) — are the same definition.
     """
     import importlib
     cf = importlib.import_module("freecad_elastica.engine.continuous_fit")
@@ -48,14 +70,11 @@ def exhaustive_objective(pts, mode):
             solved.append((out.f, out.x))
     solved.sort(key=lambda item: item[0])
     best = np.inf
-    for _, q in solved[:3]:
-        refined = cf._refine(problem, q, 400)
-        if refined is None:
+    for _, q in solved[:N_FINISHED]:
+        finished = cf.finish_start(problem, q, 400)
+        if finished is None:
             continue
-        out, red, tau, _ = refined
-        curve = red.elastica(out.x)
-        out, fp, curve = cf.polish(curve, problem.P, problem.weights, tau, mode,
-                                   theta_a=problem.theta_a, theta_b=problem.theta_b)
+        out, _, _, curve = finished
         scored = cf._choose(problem, pts, [(problem.to_user(curve), out, 0)], {}, None, mode)
         best = min(best, scored.objective)
     return best
@@ -93,14 +112,23 @@ def test_bezier_fit_converges(name, mode):
         assert result.constraint_violation <= 1e-9
 
 
-# Known miss, kept visible: on the nearly straight Bézier with ends and tangents held the
-# landscape is flat (condition ~1e11) and the grid finds a basin 21% lower in F
-# (R4 6.1e-6 against our 6.8e-6) that none of fit's starts reaches.
+# The 81-start search takes 5–40 s a case, too slow for all 36 here: the tests keep a
+# subset that covers each mode and the hard shapes (the nearly straight curve with ends
+# and tangents held, a flat valley of condition ~1e11 in the seven parameters, which the
+# intrinsic-chart polish of fit_chart resolves; the nearly straight free fit; C-asymmetric,
+# whose three screened basins lie within 35% in F; the nearly circular arc).
+# bench/global_check.py runs the same comparison on all twelve Béziers × three modes.
 GLOBAL_CASES = [
-    pytest.param(name, mode, marks=pytest.mark.xfail(
-        reason="flat landscape: a lower basin is missed (R4 6.8e-6 vs 6.1e-6)", strict=False))
-    if (name, mode) == ("nearly-straight", "ends+tangents") else (name, mode)
-    for name in BEZIERS for mode in MODES]
+    ("nearly-straight", "ends+tangents"),
+    ("nearly-straight", "free"),
+    ("C-asymmetric", "free"),
+    ("C-deep", "ends"),
+    ("S-asymmetric", "free"),
+    ("two-inflections", "ends+tangents"),
+    ("loop-free-hook", "ends"),
+    ("nearly-circular", "ends"),
+    ("spiral-like", "ends+tangents"),
+]
 
 
 @pytest.mark.parametrize("name,mode", GLOBAL_CASES)
@@ -109,5 +137,4 @@ def test_bezier_fit_is_global(name, mode):
     best = fit(pts, **MODES[mode])
     searched = exhaustive_objective(pts, mode)
     # ``objective`` is F with each sample paired with its foot point (in mm³)
-    assert best.objective <= searched * (1 + 1e-6) + 1e-12 * best.length ** 3, (
-        best.objective, searched)
+    assert as_good(best.objective, searched, best.length), (best.objective, searched)
