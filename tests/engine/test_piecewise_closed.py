@@ -85,6 +85,14 @@ def test_stadium_g1_within_tolerance_and_continuous(stadium, stadium_g1):
     assert 4 <= len(stadium_g1.segments) <= 8
 
 
+def test_stadium_g2_with_transitions(stadium):
+    # G2 cannot follow the curvature jumps 0 -> 1/R: short transition pieces carry them,
+    # so there are more pieces than the four of G1, curvature continuous at every join
+    res = fit_piecewise(stadium, TOL, continuity="G2")
+    check_chain(res, stadium, "G2")
+    assert len(res.segments) >= 8
+
+
 def test_stadium_g0(stadium):
     res = fit_piecewise(stadium, TOL, continuity="G0")
     check_chain(res, stadium, "G0")

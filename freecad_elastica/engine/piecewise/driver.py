@@ -17,7 +17,9 @@ Pipeline:
    blade limits as inequalities.
 5. Deviation against *all* input points (two-sided).  If the joint fit
    came out worse than its start, the start chain made exactly continuous
-   (Newton projection onto the join constraints) is kept instead.  While
+   (Newton projection onto the join constraints) is kept instead; for G2
+   also the joint fit with samples re-assigned between rounds (joins
+   slide), if it does better.  While
    the deviation exceeds the tolerance, the worst piece is split in the
    middle and step 4 is repeated, up to ``max_segments``.  Then, likewise,
    a piece longer than ``max_length`` is split in the middle and a piece
@@ -189,6 +191,15 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             if np.max(dev2) < np.max(dev) and (plain.violation < JOIN_TOL
                                                  or plain.violation <= outcome.violation):
                 outcome, dev, owner, dist = plain, dev2, owner2, dist2
+        if np.max(dev) > tol_n and continuity == "G2":
+            # G2 transitions (``transitions``) need their joins to slide: the
+            # samples are then re-assigned to the nearest piece between rounds
+            free = joint_fit(templates, data_pts, closed=closed, continuity=continuity,
+                             ends=ends, limits=limits_n, scale=tol_n)
+            dev3, owner3, dist3 = _deviations(free.pieces, data_pts, closed)
+            if np.max(dev3) < np.max(dev) and (free.violation < JOIN_TOL
+                                                or free.violation <= outcome.violation):
+                outcome, dev, owner, dist = free, dev3, owner3, dist3
         split = _next_split(outcome.pieces, cands, dev, tol_n, limits_n, fitter)
         if split is None or len(cands) >= max_segments:
             break
