@@ -10,7 +10,8 @@ The baseline is the same call with the earlier span search
 (``segmentation.LEGACY``: every span at a breakpoint refitted cold by the
 multi-start fitter until one passes, the whole rest probed first, 20
 Gauss–Newton iterations on all span samples), run ``--baseline-repeat``
-times in this process; ``ratio`` is median time / baseline median time.
+times in this process; ``ratio`` is median wall time / baseline median
+wall time, ``cpu_ratio`` the same for CPU time.
 No assertions: speed is measured, not tested.
 """
 
@@ -57,9 +58,9 @@ def main(argv=None):
     args = ap.parse_args(argv)
     print("repeats: %d (baseline %s)" % (args.repeat,
                                           "skipped" if args.no_baseline else args.baseline_repeat))
-    head = "%-7s %6s %4s %5s %8s %7s %6s %9s %5s %9s | %8s %7s %6s %6s" % (
+    head = "%-7s %6s %4s %5s %8s %7s %6s %9s %5s %9s | %8s %8s %6s %6s %9s" % (
         "curve", "points", "cont", "tol", "median_s", "cpu_s", "pieces", "bisection", "fits",
-        "max_dev", "base_s", "base_cpu", "pieces", "ratio")
+        "max_dev", "base_s", "base_cpu", "pieces", "ratio", "cpu_ratio")
     print(head)
     print("-" * len(head))
     for name, make, cont, tol in CASES:
@@ -70,12 +71,12 @@ def main(argv=None):
                 name, n, cont, tol, wall, cpu, len(res.segments), res.bisection_segments,
                 res.single_fits, res.max_distance)
             if args.no_baseline:
-                row += " | %8s %7s %6s %6s" % ("-", "-", "-", "-")
+                row += " | %8s %8s %6s %6s %9s" % ("-", "-", "-", "-", "-")
             else:
                 b_wall, b_cpu, b_res = timed(pts, tol, cont, args.baseline_repeat,
                                              segmentation.LEGACY)
-                row += " | %8.2f %7.2f %6d %6.3f" % (b_wall, b_cpu, len(b_res.segments),
-                                                     wall / b_wall)
+                row += " | %8.2f %8.2f %6d %6.3f %9.3f" % (b_wall, b_cpu, len(b_res.segments),
+                                                           wall / b_wall, cpu / b_cpu)
             if not res.converged:
                 row += "  (not converged: %s)" % res.message
             print(row)

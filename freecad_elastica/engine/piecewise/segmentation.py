@@ -63,7 +63,7 @@ class Search:
       each breakpoint (earlier rule) instead of galloping up to it.
     """
 
-    starts: int = 2
+    starts: int = 1
     thorough_starts: int = 1
     jump: Any = 0.2
     warm: int = 2
