@@ -66,17 +66,15 @@ def _finish_chain(descending, levels, k_n, dk_n, scale, dlog):
     terms add up to (ΠB)·β·x with β = Σ_i X_i / (B_1···B_i), so the climb
     adds β·x once at the bottom instead of X·x at every level (same
     magnitudes, hence the same rounding, with two operations less a level).
-    For one float k the coefficients are stored as 0-d arrays: numpy
-    multiplies those by an array about twice as fast as Python floats.
+    (Coefficients stay Python floats: converting them to 0-d arrays makes
+    each product a little cheaper but costs more than it saves when k
+    changes at every call, as in a fit.)
     """
     levels = levels[::-1]
     beta, prod = 0.0, 1.0
     for coef in levels:
         prod = prod * coef[3]
         beta = beta + coef[4] / prod
-    if isinstance(k_n, float):
-        levels = tuple(tuple(np.asarray(v) for v in coef) for coef in levels)
-        scale, beta = np.asarray(scale), np.asarray(beta)
     return Chain(descending, tuple(levels), k_n, dk_n, scale, dlog, beta)
 
 
