@@ -11,7 +11,7 @@ CPU time in microseconds of one call on n points of s in [-4, 4]:
   eval+dk    elliptic.evaluate(s, k, want_dk=True): also the four ∂/∂k
   ratio      evaluate / scipy
   partials   elastica.basic_zeta_partials(s, k)  (ζ, ∂ζ/∂s, ∂ζ/∂k)
-  jacobian   Elastica(...).jacobian(t), the (n, 2, 7) array
+  jacobian   Elastica(...).jacobian(t), the (n, 2, 7) array, new curve each call
 
 With ``--accuracy`` it prints instead the largest errors near k = 1 against
 mpmath (25 digits): sn, cn, dn, E on 200 arguments out to 50 periods, and
@@ -100,8 +100,8 @@ def main():
             ev = median_us(lambda: elliptic.evaluate(s, k))
             ev_dk = median_us(lambda: elliptic.evaluate(s, k, True))
             part = median_us(lambda: basic_zeta_partials(s, k))
-            e = Elastica(k, -2.0, 4.0, 1.0, 0.3, 0.0, 0.0)
-            full = median_us(lambda: e.jacobian(t))
+            # a new curve per call: an Elastica reuses its last Jacobi evaluation
+            full = median_us(lambda: Elastica(k, -2.0, 4.0, 1.0, 0.3, 0.0, 0.0).jacobian(t))
             ratio = ev / base if k < 1 else float("nan")
             print("%6d %-12.10g %9.1f %9.1f %9.1f %7.2f %9.1f %9.1f"
                   % (n, k, base, ev, ev_dk, ratio, part, full))

@@ -122,6 +122,7 @@ class ReducedProblem:
         self._tau_ends = np.concatenate([self.tau, [0.0, 1.0]])  # samples, then both ends
         # constants of the linear least squares in (a, b)
         self._inv_w_sum = 1.0 / self.w.sum()
+        self._w_complex = self.w.astype(complex)   # numpy's complex dot wants both complex
         self._mean_X = np.dot(self.w, self.X) * self._inv_w_sum
         self._w_Xc = self.w * (self.X - self._mean_X)
         self.mode = mode
@@ -177,9 +178,9 @@ class ReducedProblem:
 
     def _centred(self, Z):
         """Z minus its weighted mean, the mean, and D = Σ w |Z − mean|²."""
-        mean = np.dot(self.w, Z) * self._inv_w_sum
+        mean = np.dot(self._w_complex, Z) * self._inv_w_sum
         Zc = Z - mean
-        return Zc, mean, float(np.dot(self.w, Zc.real * Zc.real + Zc.imag * Zc.imag))
+        return Zc, mean, float(np.vdot(Zc, self._w_complex * Zc).real)
 
     def _solve_free(self, out, ell):
         Zc, mean, D = self._centred(out["Z"])
