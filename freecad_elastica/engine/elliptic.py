@@ -33,8 +33,10 @@ Accuracy (tests/engine/test_elliptic.py and ``bench/elliptic_bench.py
 --accuracy``, against mpmath at 25 digits): within one period a few 1e-15
 absolute for every k tried, including k = 1 ± 1e-12 and 1 ± 1e-8; out to 50
 periods the error grows to a few 1e-13, the rounding of u itself (one ulp of
-u = 3000 is 4.5e-13).  ∂ζ/∂k near k = 1: about 1e-15 relative.  For large k
-the E formula of Appendix A cancels: its two terms are about k²u while E is
+u = 3000 is 4.5e-13).  ∂ζ/∂k near k = 1: about 1e-15 relative; the
+closed-form ∂/∂k of sn, cn, dn (|u| < 10, k = 0.1 ... 5): at most 8e-15
+relative (1.2e-14 at k = 5, as before).  For large k the E formula of
+Appendix A cancels: its two terms are about k²u while E is
 about u, so E (and ζ_x) lose about log10(2k²) digits — measured relative
 errors 2e-14 at k = 5, 4e-13 at k = 20, 1.5e-12 at k = 50.
 
