@@ -1,6 +1,7 @@
 """Time and piece count of ``fit_piecewise`` on 1,000- and 10,000-point inputs.
 
 Run:  PYTHONPATH=. /usr/bin/python3 bench/piecewise_bench.py [--repeat 3] [--no-baseline]
+      [--only fig10:G1 closed:G1] [--sizes 1000 10000]
 
 Prints one table row per (curve, points, continuity, tolerance): the median
 wall and CPU time over the repeats (CPU time is the fairer number on a
@@ -55,6 +56,8 @@ def main(argv=None):
     ap.add_argument("--baseline-repeat", type=int, default=1)
     ap.add_argument("--no-baseline", action="store_true", help="skip the LEGACY search run")
     ap.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000])
+    ap.add_argument("--only", nargs="+", metavar="CURVE:CONT",
+                    help="run only these cases, e.g. fig10:G1 closed:G1")
     args = ap.parse_args(argv)
     print("repeats: %d (baseline %s)" % (args.repeat,
                                           "skipped" if args.no_baseline else args.baseline_repeat))
@@ -64,6 +67,8 @@ def main(argv=None):
     print(head)
     print("-" * len(head))
     for name, make, cont, tol in CASES:
+        if args.only and "%s:%s" % (name, cont) not in args.only:
+            continue
         for n in args.sizes:
             pts = make(n)
             wall, cpu, res = timed(pts, tol, cont, args.repeat, segmentation.FAST)
