@@ -166,3 +166,34 @@ def test_chart_inverse_matches_a_general_inverse():
         inv = chart.inverse(D)
         assert np.allclose(inv, np.linalg.inv(D), rtol=1e-10, atol=1e-12)
         assert np.allclose(inv @ D, np.eye(7), atol=1e-12)
+
+
+def two_arcs(n):
+    """n samples, even in arc length, of an arc of radius 40 (ccw) then one of radius 30 (cw),
+    joined G1 at (40, 40) after arc length 20π."""
+    l1, l2 = 40 * math.pi / 2, 30 * math.pi / 2
+    s = np.linspace(0.0, l1 + l2, n)
+    a1 = -math.pi / 2 + s / 40
+    a2 = math.pi - (s - l1) / 30
+    first = s <= l1
+    x = np.where(first, 40 * np.cos(a1), 70 + 30 * np.cos(a2))
+    y = np.where(first, 40 + 40 * np.sin(a1), 40 + 30 * np.sin(a2))
+    return np.column_stack([x, y]), l1 + l2
+
+
+@pytest.mark.parametrize("n", [60, 120])
+def test_two_arcs_sparsely_sampled_give_two_pieces(n):
+    # the cheap span verdict alone once rejected the second arc here and the chain
+    # came out as 6 pieces that missed the tolerance: rejections are now confirmed
+    pts, L = two_arcs(n)
+    res = fit_piecewise(pts, 0.05)
+    curves = [seg.elastica for seg in res.segments]
+    assert len(curves) == 2
+    assert res.converged, res.message
+    assert_within(curves, pts, 0.05)
+    assert_joins(curves, False, L)
+    join = np.asarray(curves[0].points(np.array([1.0])))[0]
+    assert np.hypot(*(join - (40.0, 40.0))) <= L / (n - 1)  # within one sample of the true join
+    for c, radius in zip(curves, (40.0, 30.0)):
+        kap = np.abs(np.asarray(c.curvature(np.linspace(0.0, 1.0, 201))))
+        assert np.max(np.abs(kap * radius - 1.0)) < 0.05

@@ -38,6 +38,8 @@ from ..initializer import initial_guess
 MIN_SPAN = 5
 #: a join whose two windows deviate less than this part of the tolerance is left alone
 CLEAN_JOIN = 0.01
+#: cold confirmations of the rejection that ends a greedy piece, per breakpoint
+CONFIRMS = 2
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,6 +63,10 @@ class Search:
       (times 1/length; None: every join, the earlier rule), see ``_has_jump``.
     * ``probe_last``: greedy first tries the whole rest of the curve from
       each breakpoint (earlier rule) instead of galloping up to it.
+    * ``confirm``: a rejection that decides the segmentation (where a
+      greedy piece ends, whether two pieces merge) is checked by the full
+      fitter (``SpanFitter.confirm``).  Without it two arcs joined G1,
+      sampled at 60 points, came out as 6 pieces instead of 2.
     """
 
     starts: int = 1
@@ -73,11 +79,12 @@ class Search:
     fit_points: Any = 48
     cold: str = "short"
     probe_last: bool = False
+    confirm: bool = True
 
 
 FAST = Search()
 LEGACY = Search(starts=2, thorough_starts=1, jump=None, warm=1, overlap=False, max_iter=20,
-                xtol=1e-7, fit_points=None, cold="first", probe_last=True)
+                xtol=1e-7, fit_points=None, cold="first", probe_last=True, confirm=False)
 #: the settings new ``SpanFitter``s take (the benchmark switches to ``LEGACY`` for its ratio)
 SEARCH = FAST
 
@@ -124,6 +131,7 @@ class SpanFitter:
         self.jumps = None  # |κ after − κ before| per sample, when the caller provides it
         self.cache = {}
         self.thorough = set()
+        self.confirmed = set()  # spans the full fitter has judged
         self.fits = 0
         self.cold_fits = 0
 
@@ -139,12 +147,15 @@ class SpanFitter:
 
     def __call__(self, i, j, thorough=False):
         """The judged fit of span [i, j]; ``thorough`` tries every start, not the first good one."""
-        key = (i % self.n, j - i) if self.closed else (i, j)
+        key = self._key(i, j)
         if key not in self.cache or (thorough and key not in self.thorough):
             self.cache[key] = self._fit(i, j, thorough)
             if thorough:
                 self.thorough.add(key)
         return self.cache[key]
+
+    def _key(self, i, j):
+        return (i % self.n, j - i) if self.closed else (i, j)
 
     def _ends(self, i, j):
         pts = self.span_points(i, j)
@@ -244,16 +255,39 @@ class SpanFitter:
             # a sliver is the one failure the search cannot repair later
             cold = best is None or (not best.ok and not thorough and j - i <= 2 * MIN_SPAN)
         if cold:
-            self.cold_fits += 1
-            try:
-                result = self.single_fit(pts, fix_endpoints=True, fix_tangents=self.fix_tangents,
-                                         tangents=ang)
-                cold = self._judge(i, j, result.elastica, pts)
-            except Exception:  # noqa: BLE001 - any failure of the helper fit means "no candidate"
-                cold = Candidate(i, j, None, np.inf, {}, False)
+            cold = self._cold(i, j, pts, ang)
             if best is None or cold.deviation < best.deviation:
                 best = cold
         return best
+
+    def _cold(self, i, j, pts, ang):
+        """The verdict of the full multi-start fitter on span [i, j]."""
+        self.cold_fits += 1
+        self.confirmed.add(self._key(i, j))
+        try:
+            result = self.single_fit(pts, fix_endpoints=True, fix_tangents=self.fix_tangents,
+                                     tangents=ang)
+            return self._judge(i, j, result.elastica, pts)
+        except Exception:  # noqa: BLE001 - any failure of the helper fit means "no candidate"
+            return Candidate(i, j, None, np.inf, {}, False)
+
+    def confirm(self, i, j):
+        """The verdict on [i, j], a rejection checked once by the full fitter.
+
+        The cheap warm verdict can reject a span that an elastica does
+        follow (it is a few Gauss-Newton steps from borrowed starts).  Where
+        a rejection decides the segmentation — the end of a greedy piece, a
+        merge — it is confirmed by a cold fit before it is believed.
+        """
+        c = self(i, j)
+        key = self._key(i, j)
+        if c.ok or key in self.confirmed or not self.search.confirm:
+            return c
+        cold = self._cold(i, j, self.span_points(i, j), self._ends(i, j)[1])
+        if cold.deviation < c.deviation:
+            self.cache[key] = cold
+            return cold
+        return c
 
     def _judge(self, i, j, curve, pts):
         _, d_in = foot_points(curve, pts)
@@ -298,6 +332,33 @@ def bisect(fitter, s, first, last, *, max_segments):
     return out
 
 
+def _longest(fitter, i, a, best, bad, step):
+    """Gallop from passing end ``a`` (steps doubling from ``step``), then bisect.
+
+    Returns (a, its candidate, bad): span [i, a] passes, [i, bad] fails
+    (``bad`` one past the allowed range when nothing failed).
+    """
+    while a < bad - 1:
+        b = a + step
+        if b >= bad:
+            if fitter.search.probe_last:
+                break  # the earlier gallop bisected from here
+            b = bad - 1
+        c = fitter(i, b)
+        if not c.ok:
+            bad = b
+            break
+        a, best, step = b, c, 2 * step
+    while bad - a > 1:
+        mid = (a + bad) // 2
+        c = fitter(i, mid)
+        if c.ok:
+            a, best = mid, c
+        else:
+            bad = mid
+    return a, best, bad
+
+
 def greedy(fitter, first, last, *, max_segments, min_pieces=1):
     """Longest acceptable span from each breakpoint; the list of candidates, in order.
 
@@ -322,26 +383,16 @@ def greedy(fitter, first, last, *, max_segments, min_pieces=1):
             bad = last  # tried above and failed
         a, best = i + MIN_SPAN, fitter(i, i + MIN_SPAN)
         if best.ok:
-            # gallop from the last piece's length, then bisect: a passes, bad fails
-            step = guess
-            while a < bad - 1:
-                b = a + step
-                if b >= bad:
-                    if fitter.search.probe_last:
-                        break  # the earlier gallop bisected from here
-                    b = bad - 1
-                c = fitter(i, b)
-                if not c.ok:
-                    bad = b
+            a, best, bad = _longest(fitter, i, a, best, bad, guess)
+            # the first rejection past ``a`` ends this piece: believe it only
+            # once the full fitter agrees, else search on from there
+            for _ in range(CONFIRMS):
+                if bad > hi:
                     break
-                a, best, step = b, c, 2 * step
-            while bad - a > 1:
-                mid = (a + bad) // 2
-                c = fitter(i, mid)
-                if c.ok:
-                    a, best = mid, c
-                else:
-                    bad = mid
+                c = fitter.confirm(i, bad)
+                if not c.ok:
+                    break
+                a, best, bad = _longest(fitter, i, bad, c, hi + 1, max(bad - i, MIN_SPAN))
         if 0 < last - a < MIN_SPAN:  # no sliver at the end: shorten this piece instead
             a = last - MIN_SPAN
             best = fitter(i, a)
@@ -363,13 +414,13 @@ def merge(fitter, cands, *, closed):
     while changed and len(cands) > (2 if closed else 1):
         changed = False
         for a in range(len(cands) - 1):
-            c = fitter(cands[a].i, cands[a + 1].j)
+            c = fitter.confirm(cands[a].i, cands[a + 1].j)
             if c.ok:
                 cands[a:a + 2] = [c]
                 changed = True
                 break
         if not changed and closed and len(cands) > 2:
-            c = fitter(cands[-1].i, cands[0].j + fitter.n)
+            c = fitter.confirm(cands[-1].i, cands[0].j + fitter.n)
             if c.ok:
                 cands = cands[1:-1] + [c]
                 changed = True
