@@ -126,6 +126,10 @@ def test_fig10_g0_points_shared():
     curves = [seg.elastica for seg in res.segments]
     assert res.converged, res.message
     assert_within(curves, pts, 1.0)
+    assert len(curves) <= res.bisection_segments  # (held end tangents once cost a piece here)
+    for end, t in ((pts[0], 0.0), (pts[-1], 1.0)):  # end points held, to 1e-9
+        p = np.asarray(curves[0 if t == 0.0 else -1].points(np.array([t])))[0]
+        assert np.hypot(*(p - end)) <= 1e-9 * L
     for a, b in zip(curves, curves[1:]):
         gap = np.asarray(a.points(np.array([1.0])))[0] - np.asarray(b.points(np.array([0.0])))[0]
         assert np.hypot(*gap) <= 1e-9 * L

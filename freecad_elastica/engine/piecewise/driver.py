@@ -106,8 +106,8 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
 
     ``continuity``: "G0" shared points, "G1" shared points and tangents,
     "G2" curvature continuous too.  ``closed``: None detects it.
-    ``hold_ends``: the first and last point and tangent of an open input are
-    held.  Blade limits (each optional, reported per piece):
+    ``hold_ends``: the first and last point and (G1, G2) tangent of an open
+    input are held; G0 holds the points only.  Blade limits (each optional, reported per piece):
     ``no_inflection``, ``max_curvature`` (1 / minimum bend radius),
     ``max_length``.  ``compare_bisection`` also runs §5's plain bisection
     and reports its piece count as ``bisection_segments``.
@@ -171,7 +171,11 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
 
     ends = Ends()
     if hold_ends and not closed:
-        ends = Ends(P[0].copy(), float(angles[1][0]), P[-1].copy(), float(angles[0][-1]))
+        # G0 holds the end points only: its span verdicts hold no tangents either,
+        # and held end tangents there cost a piece (Fig. 10-like: 4 against 3)
+        hold_angles = continuity != "G0"
+        ends = Ends(P[0].copy(), float(angles[1][0]) if hold_angles else None,
+                    P[-1].copy(), float(angles[0][-1]) if hold_angles else None)
     data_pts = P[:-1] if closed else P
 
     while True:

@@ -201,7 +201,7 @@ def _piece_data(owner, tau, pts, lengths, per_piece):
 
 
 def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
-              rounds=4, per_piece=PER_PIECE, max_eval=300, max_iter=60, xtol=1e-13, owner=None):
+              rounds=4, per_piece=PER_PIECE, max_eval=300, max_iter=20, xtol=1e-13, owner=None):
     """Fit the chain started at ``templates`` to ``pts`` (normalized coordinates).
 
     ``scale`` is the distance regarded as O(1) in the objective (the
