@@ -25,7 +25,10 @@ class PiecewiseResult:
     of pieces that miss the tolerance or a blade limit.
     ``bisection_segments``: the piece count of §5's plain bisection (None
     if not computed); ``search_segments``: the count the greedy search and
-    merging gave before the joint fit.
+    merging gave before the joint fit.  ``model``: "continuous", or
+    "discrete" for the chain of discrete elastica that ``discrete_chain``
+    makes of a continuous one (its segments' ``.elastica`` are
+    ``DiscreteElastica``, their ``.points`` the N vertices).
     """
 
     segments: List[FitResult]
@@ -44,6 +47,7 @@ class PiecewiseResult:
     single_fits: int
     hold_ends: bool
     limits: Any = None
+    model: str = "continuous"
 
     @property
     def elastica(self):
@@ -61,6 +65,7 @@ class PiecewiseResult:
             d["start"] = curve_dict(seg.start)
             segments.append(d)
         return strict({
+            "model": self.model,
             "segments": segments,
             "count": len(self.segments),
             "max_distance": float(self.max_distance),

@@ -16,6 +16,11 @@ as ``null`` (an empty CSV cell) rather than ∞; ``min_bend_radius`` is
 and is also written as ``null`` by :func:`strict`, so ``to_json`` always
 gives valid JSON that ``Elastica.from_dict`` reads back (kind "arc" with
 k null gives the arc).
+
+A chain of discrete elastica (``discrete_chain``) has its own columns,
+``DISCRETE_COLUMNS``: kind "discrete", the vertex count N, the seven
+parameters (x0, y0, h, φ, z, q, k) of (3.21), and for the angles the
+vertex tangents θ₀, θ_{N−1} of (3.20) (see :func:`discrete_segment_row`).
 """
 
 import csv
@@ -28,14 +33,18 @@ import numpy as np
 COLUMNS = ("index", "kind", "start_x", "start_y", "end_x", "end_y", "start_angle", "end_angle",
            "start_angle_deg", "end_angle_deg", "length", "k", "s0", "ell", "S", "phi", "x0",
            "y0", "max_curvature", "min_bend_radius", "inflection", "max_deviation")
+DISCRETE_COLUMNS = ("index", "kind", "N", "start_x", "start_y", "end_x", "end_y", "start_angle",
+                    "end_angle", "start_angle_deg", "end_angle_deg", "length", "x0", "y0", "h",
+                    "phi", "z", "q", "k", "max_curvature", "min_bend_radius", "inflection",
+                    "max_deviation")
 
 
 class SegmentTable:
     """Rows (dicts) of the segment table with CSV and JSON writers."""
 
-    def __init__(self, rows, limit_columns=()):
+    def __init__(self, rows, limit_columns=(), columns=COLUMNS):
         self.rows = list(rows)
-        self.columns = COLUMNS + tuple(limit_columns)
+        self.columns = tuple(columns) + tuple(limit_columns)
 
     def to_dict(self):
         return strict({"columns": list(self.columns), "rows": [dict(r) for r in self.rows]})
@@ -112,6 +121,37 @@ def segment_row(index, piece, max_curvature, inflection, deviation, checks):
         row[name] = float(getattr(piece, name))
     if piece.kind == "arc":
         row["k"] = None  # k = ∞: the kind column says "arc" (strict JSON has no Infinity)
+    for name, ok in checks.items():
+        row["meets_" + name] = bool(ok)
+    return row
+
+
+def discrete_segment_row(index, piece, N, max_curvature, inflection, deviation, checks):
+    """One table row for a :class:`DiscreteElastica` ``piece`` of ``N`` vertices (input units).
+
+    Angles are the vertex tangents θ₀ and θ_{N−1} of (3.20): the start reduced
+    to (−π, π], the end the start plus the piece's turning θ_{N−1} − θ₀ (θ is
+    continuous along the piece).  Length (N − 1)·h, the polyline's.
+    """
+    gamma = piece.points(N)
+    theta = piece.theta(N)
+    a0 = float(math.pi - (math.pi - theta[0]) % (2.0 * math.pi))
+    a1 = a0 + float(theta[-1] - theta[0])
+    row = {
+        "index": int(index), "kind": piece.kind, "N": int(N),
+        "start_x": float(gamma[0, 0]), "start_y": float(gamma[0, 1]),
+        "end_x": float(gamma[-1, 0]), "end_y": float(gamma[-1, 1]),
+        "start_angle": a0, "end_angle": a1,
+        "start_angle_deg": math.degrees(a0), "end_angle_deg": math.degrees(a1),
+        "length": float(piece.length(N)),
+        "max_curvature": float(max_curvature),
+        "min_bend_radius": (1.0 / max_curvature) if max_curvature > 0 else None,
+        "inflection": bool(inflection),
+        "max_deviation": float(deviation),
+    }
+    for name, value in piece.to_dict().items():
+        if name != "kind":
+            row[name] = float(value)
     for name, ok in checks.items():
         row["meets_" + name] = bool(ok)
     return row
