@@ -15,6 +15,8 @@ Decisions:
   [join i, its samples, join i+1], the joins being the continuous chain's
   join points.  A piece that owns fewer than two samples (only on very
   sparse input) gets points of its continuous elastica in their place.
+  Samples whose foot point falls beyond the piece's ends (clamped foot
+  parameter 0 or 1) are left out of the target, so that it runs forward.
   Closed input is read as ``fit_piecewise`` reads it (``clean_points``,
   closing point appended/normalized, the seam a join like the others).
 * **Shared joins.**  ``fix_endpoints=True``: the first and last vertices of
@@ -118,7 +120,9 @@ def discretize(result, points, *, tolerance, continuity):
 
     fits = []
     for i, piece in enumerate(pieces):
-        mine = np.flatnonzero(owner == i)
+        # samples whose foot point is clamped to an end lie beyond the join: left out of
+        # the target (so it runs forward from join to join), still counted in the deviation
+        mine = np.flatnonzero((owner == i) & (t > 0.0) & (t < 1.0))
         target = _target(piece, joints[i], joints[i + 1], data[mine[np.argsort(t[mine])]])
         tangents = None
         if continuity == "G1":
