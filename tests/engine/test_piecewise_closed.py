@@ -29,8 +29,8 @@ def point_polyline(p, poly):
     """Distance of each point of ``p`` to the polygon ``poly`` (its segments)."""
     a, b = poly[:-1], poly[1:]
     d = b - a
-    t = np.clip(np.einsum("pij,ij->pi", p[:, None, :] - a[None], d) / np.einsum("ij,ij->i", d, d),
-                0.0, 1.0)
+    dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)  # pieces meet: zero-length segments
+    t = np.clip(np.einsum("pij,ij->pi", p[:, None, :] - a[None], d) / dd, 0.0, 1.0)
     foot = a[None] + t[..., None] * d[None]
     return np.min(np.hypot(*(p[:, None, :] - foot).transpose(2, 0, 1)), axis=1)
 
@@ -141,3 +141,34 @@ def test_stadium_table_rows_match_the_pieces(stadium_g1):
         assert np.allclose(back.points(T), e.points(T), atol=1e-9)
         assert row["k"] is None if e.kind == "arc" else row["k"] == pytest.approx(e.k)
     assert any(r["kind"] == "arc" for r in data["rows"])
+
+
+def test_split_loop_stops_when_splitting_does_not_help(monkeypatch):
+    # a joint fit that always returns its start chain moved by 0.01 (relative to the
+    # length, 25x the tolerance): no split can lower the deviation, so the loop must
+    # stop after STALL_ROUNDS fruitless splits and name the pieces, not go on to max_segments
+    import freecad_elastica.engine.piecewise.driver as driver
+    from freecad_elastica.engine.piecewise import pieces as pc
+    from freecad_elastica.engine.piecewise.joint_fit import JointOutcome
+
+    calls = []
+
+    def shifted(templates, pts, **kw):
+        calls.append(len(templates))
+        moved = []
+        for t in templates:
+            p = pc.params_of(t)
+            p[5] += 0.01
+            moved.append(pc.rebuild(t, p))
+        return JointOutcome(moved, 0.0, True, "stub", 0, 0.0)
+
+    monkeypatch.setattr(driver, "joint_fit", shifted)
+    pts = circle_points(120, radius=40.0)
+    res = fit_piecewise(pts, TOL, continuity="G1", compare_bisection=False, max_segments=40)
+    # one split per round: the best chain reported, then exactly STALL_ROUNDS more rounds
+    assert max(calls) - len(res.segments) == driver.STALL_ROUNDS
+    assert max(calls) < 40
+    assert not res.converged
+    assert "splitting stopped" in res.message and "piece 0 misses tolerance" in res.message
+    # the reported deviation is the shift itself, 0.01 of the circumference
+    assert res.max_distance == pytest.approx(0.01 * 2 * math.pi * 40.0, rel=0.05)

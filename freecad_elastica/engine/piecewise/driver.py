@@ -27,7 +27,9 @@ Pipeline:
    (any sub-arc of an elastica is one, so these limits can always be met;
    the joint fit keeps them as inequalities so that it does not undo the
    split).  ``max_curvature`` is not mended by splitting; a piece that
-   misses it is reported.
+   misses it is reported.  When ``STALL_ROUNDS`` splits in a row do not
+   lower the largest deviation, the loop stops with the best chain seen
+   and a message naming the pieces that miss the tolerance.
 
 Decisions: G2 needs equal curvature where the single fits know nothing of
 it, so its segmentation margin is smaller (``MARGIN``).  ``hold_ends`` does
@@ -56,6 +58,11 @@ MARGIN = {"G0": 0.8, "G1": 0.8, "G2": 0.55}
 CONTINUITIES = ("G0", "G1", "G2")
 #: join residual (normalized units) below which a chain counts as continuous
 JOIN_TOL = 1e-9
+#: splits in a row that may fail to lower the largest deviation by ``STALL_GAIN``
+#: (relative) before the split loop gives up and reports the failing pieces: a
+#: G2 stadium (seed 1) once went on to 36 pieces and 13 minutes without getting better
+STALL_ROUNDS = 3
+STALL_GAIN = 0.02
 
 
 def _positive(name, value):
@@ -178,6 +185,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                     P[-1].copy(), float(angles[0][-1]) if hold_angles else None)
     data_pts = P[:-1] if closed else P
 
+    best, stalled = None, 0
     while True:
         templates = [_template(c, fitter) for c in cands]
         outcome = joint_fit(templates, data_pts, closed=closed, continuity=continuity,
@@ -204,17 +212,32 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             if np.max(dev3) < np.max(dev) and (free.violation < JOIN_TOL
                                                 or free.violation <= outcome.violation):
                 outcome, dev, owner, dist = free, dev3, owner3, dist3
+        # only splits for the tolerance can stall (those for the blade limits come
+        # within it); a chain whose joins are open counts as worse than any continuous one
+        score = float(np.max(dev)) if outcome.violation < 1e-8 else np.inf
+        if best is None or score <= tol_n or score < (1.0 - STALL_GAIN) * best[0]:
+            best, stalled = (score, outcome, list(cands), owner, dist, dev), 0
+        else:
+            stalled += 1
         split = _next_split(outcome.pieces, cands, dev, tol_n, limits_n, fitter)
-        if split is None or len(cands) >= max_segments:
+        if split is None or len(cands) >= max_segments or stalled >= STALL_ROUNDS:
             break
         worst, k = split
         c = cands[worst]
         cands[worst:worst + 1] = [fitter(c.i, k), fitter(k, c.j)]
 
-    return assemble(outcome, cands, data_pts, owner, dist, dev, closed=closed,
-                    continuity=continuity, limits=limits, tolerance=tol, centre=centre,
-                    scale=L, greedy_count=greedy_count, bisection_count=bisection_count,
-                    fits=fitter.fits, hold_ends=hold_ends and not closed)
+    if stalled >= STALL_ROUNDS:
+        # the last splits made nothing better: report the best chain seen, not the last
+        _, outcome, cands, owner, dist, dev = best
+    res = assemble(outcome, cands, data_pts, owner, dist, dev, closed=closed,
+                   continuity=continuity, limits=limits, tolerance=tol, centre=centre,
+                   scale=L, greedy_count=greedy_count, bisection_count=bisection_count,
+                   fits=fitter.fits, hold_ends=hold_ends and not closed)
+    if stalled >= STALL_ROUNDS and not res.converged:
+        res.message = ("splitting stopped: %d splits in a row did not lower the largest "
+                       "deviation (%.3g); %s" % (STALL_ROUNDS, float(np.max(dev) * L),
+                                                 res.message))
+    return res
 
 
 def _next_split(pieces, cands, dev, tol_n, limits_n, fitter):
