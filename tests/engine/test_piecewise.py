@@ -201,20 +201,3 @@ def test_two_arcs_sparsely_sampled_give_two_pieces(n):
     for c, radius in zip(curves, (40.0, 30.0)):
         kap = np.abs(np.asarray(c.curvature(np.linspace(0.0, 1.0, 201))))
         assert np.max(np.abs(kap * radius - 1.0)) < 0.05
-
-
-def test_arc_stand_in_follows_the_arc_to_order_one_over_k_squared():
-    # the joint fit cannot bend an exact arc (k = inf stays fixed), so the search hands
-    # arcs on as elastica of large finite k: check the O(1/k²) claim of its docstring
-    from freecad_elastica.engine.circular_arc import CircularArc
-    from freecad_elastica.engine.piecewise.segmentation import arc_as_elastica
-    arc = CircularArc.through((1.0, 2.0), 0.3, -1 / 30.0, 60.0)
-    t = np.linspace(0.0, 1.0, 401)
-    exact = np.asarray(arc.points(t))
-    err = {}
-    for k in (10.0, 20.0, 40.0):
-        e = arc_as_elastica(arc, k)
-        assert math.isfinite(float(e.k))
-        err[k] = float(np.max(np.hypot(*(np.asarray(e.points(t)) - exact).T))) / arc.S
-    assert err[20.0] < 1e-3
-    assert 3.0 < err[10.0] / err[20.0] < 5.0 and 3.0 < err[20.0] / err[40.0] < 5.0

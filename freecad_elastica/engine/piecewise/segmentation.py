@@ -25,7 +25,6 @@ the fit then reports which piece cannot meet the tolerance or a limit.
 """
 
 import dataclasses
-import math
 from typing import Any, Dict
 
 import numpy as np
@@ -33,7 +32,6 @@ import numpy as np
 from . import blade
 from .geometry import foot_points, polyline_distance
 from .joint_fit import Ends, joint_fit
-from ..elastica import Elastica
 from ..initializer import initial_guess
 
 #: fewest working samples on a span (the single fit needs at least four distinct points)
@@ -42,8 +40,6 @@ MIN_SPAN = 5
 CLEAN_JOIN = 0.01
 #: cold confirmations of the rejection that ends a greedy piece, per breakpoint
 CONFIRMS = 2
-#: modulus of the elastica that stands in for a circular arc in the joint fit
-ARC_K = 5.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -239,10 +235,15 @@ class SpanFitter:
         self.fits += 1
         ends, ang = self._ends(i, j)
         opt = self.search
+        extra = {} if opt.fit_points is None else {"per_piece": opt.fit_points}
         best = None
         for start in self._starts(i, j, pts, thorough):
-            cand = self._refine(i, j, start, pts, ends)
-            if cand is None:
+            try:
+                out = joint_fit([start], pts, closed=False, continuity="G0", ends=ends,
+                                limits=blade.BladeLimits(), scale=self.tolerance, rounds=1,
+                                max_iter=opt.max_iter, xtol=opt.xtol, **extra)
+                cand = self._judge(i, j, out.pieces[0], pts)
+            except (ValueError, ArithmeticError, np.linalg.LinAlgError):
                 continue
             if best is None or cand.deviation < best.deviation:
                 best = cand
@@ -259,47 +260,16 @@ class SpanFitter:
                 best = cold
         return best
 
-    def _refine(self, i, j, start, pts, ends):
-        """Span [i, j] refined from ``start`` (the constrained Gauss-Newton of one piece), judged.
-
-        An arc start (a re-cut arc neighbour, a degenerate guess) is refined as
-        the elastica ``arc_as_elastica``: see ``_cold`` for why.
-        """
-        if math.isinf(float(start.k)):
-            start = arc_as_elastica(start)
-        opt = self.search
-        extra = {} if opt.fit_points is None else {"per_piece": opt.fit_points}
-        try:
-            out = joint_fit([start], pts, closed=False, continuity="G0", ends=ends,
-                            limits=blade.BladeLimits(), scale=self.tolerance, rounds=1,
-                            max_iter=opt.max_iter, xtol=opt.xtol, **extra)
-            return self._judge(i, j, out.pieces[0], pts)
-        except (ValueError, ArithmeticError, np.linalg.LinAlgError):
-            return None
-
     def _cold(self, i, j, pts, ang):
-        """The verdict of the full multi-start fitter on span [i, j].
-
-        An exact circular arc it returns is handed on as an elastica of large
-        finite k (``arc_as_elastica``) refined to the span's end conditions:
-        the joint fit keeps an arc's k fixed, and an arc cannot in general
-        meet a point and a tangent at both ends, so arc templates forced
-        their neighbours far off at the joins (the rounded box: 14 pieces
-        missing the tolerance instead of 8 within it).
-        """
+        """The verdict of the full multi-start fitter on span [i, j]."""
         self.cold_fits += 1
         self.confirmed.add(self._key(i, j))
         try:
             result = self.single_fit(pts, fix_endpoints=True, fix_tangents=self.fix_tangents,
                                      tangents=ang)
-            cand = self._judge(i, j, result.elastica, pts)
+            return self._judge(i, j, result.elastica, pts)
         except Exception:  # noqa: BLE001 - any failure of the helper fit means "no candidate"
             return Candidate(i, j, None, np.inf, {}, False)
-        if math.isinf(float(result.elastica.k)):
-            soft = self._refine(i, j, result.elastica, pts, self._ends(i, j)[0])
-            if soft is not None and (soft.ok or soft.deviation <= cand.deviation):
-                return soft
-        return cand
 
     def confirm(self, i, j):
         """The verdict on [i, j], a rejection checked once by the full fitter.
@@ -328,23 +298,6 @@ class SpanFitter:
         checks = blade.check(curve, self.limits)
         ok = dev <= self.margin * self.tolerance and all(checks.values())
         return Candidate(i, j, curve, dev, checks, ok)
-
-
-def arc_as_elastica(arc, k=ARC_K):
-    """The elastica of modulus ``k`` that follows circular ``arc`` to O(1/k²) of its radius.
-
-    For k > 1, Appendix A gives ζ_k(s) = (2kE(ks, 1/k) + 2s(1 − k²) − s,
-    2k(1 − dn(ks, 1/k))); with dn(v, m) = 1 − m² sin²v / 2 + O(m⁴) and the
-    matching E this is (sin 2ks, 1 − cos 2ks) / (2k) + O(1/k³): a circle of
-    radius 1/(2k) run at angle 2ks.  The arc's own form is S·ζ_∞(s0 + ℓt)
-    with ζ_∞(s) = (sin s, 1 − cos s), so (s0, ℓ, S) → (s0/2k, ℓ/2k, 2kS) with
-    φ, x0, y0 unchanged.  Measured on a 1.3 rad arc: 1.2e-3 of the radius at k = 5, 7.6e-5 at
-    k = 20.  A modest k (``ARC_K``) is enough: the stand-in is only a start, refined to
-    the span at once, and E cancels for large k (see ``elliptic``), which cost the joins
-    their last digits at k = 20 (gaps of 1e-8·L).
-    """
-    return Elastica(k, arc.s0 / (2 * k), arc.ell / (2 * k), 2 * k * arc.S, arc.phi, arc.x0,
-                    arc.y0)
 
 
 def _split_index(s, i, j, n, closed, L):
