@@ -215,3 +215,15 @@ def test_g2_and_bad_arguments_are_refused(arcs):
         discretize(cont, pts, tolerance=tol, continuity="G3")
     with pytest.raises(ElasticaError):
         discretize(cont, [[0.0, 0.0], [float("nan"), 1.0]], tolerance=tol, continuity="G1")
+
+
+def test_fit_piecewise_model_discrete_is_the_discretized_chain(arcs):
+    # the public entry point: fit_piecewise(model="discrete") runs the continuous chain
+    # and discretizes it; the same input gives the same pieces as the two-step call
+    pts, tol, cont, _ = arcs
+    res = fit_piecewise(pts, tol, continuity="G1", model="discrete")
+    assert res.model == "discrete"
+    assert len(res.segments) == len(cont.segments)
+    check_chain(pts, tol, cont, res, closed=False)
+    with pytest.raises(ElasticaError, match="G2"):
+        fit_piecewise(pts, tol, continuity="G2", model="discrete")

@@ -46,7 +46,7 @@ import numpy as np
 
 from ..errors import ElasticaError
 from ..inputs import chord_arclength, clean_points, is_closed
-from . import blade, segmentation, transitions
+from . import blade, segmentation, sequential, transitions
 from .geometry import assign_to_chain, local_frame, polyline_distance
 from .joint_fit import Ends, joint_fit
 from .result import assemble
@@ -124,8 +124,18 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     if continuity not in CONTINUITIES:
         raise ElasticaError("continuity must be one of %s; got %r" % (", ".join(CONTINUITIES),
                                                                        continuity))
+    if model == "discrete":
+        # the continuous chain first, then each piece as a discrete elastica (``discrete_chain``)
+        from .discrete_chain import check_continuity, discretize
+        check_continuity(continuity)  # G2 is refused before any fit runs
+        cont = fit_piecewise(points, tolerance, continuity=continuity, model="continuous",
+                             max_segments=max_segments, closed=closed, hold_ends=hold_ends,
+                             no_inflection=no_inflection, max_curvature=max_curvature,
+                             max_length=max_length, compare_bisection=compare_bisection,
+                             single_fit=single_fit)
+        return discretize(cont, points, tolerance=tolerance, continuity=continuity)
     if model != "continuous":
-        raise ElasticaError("the piecewise fit supports model='continuous' only; got %r"
+        raise ElasticaError("the piecewise model must be 'continuous' or 'discrete'; got %r"
                             % (model,))
     tol = _positive("tolerance", tolerance)
     if tol is None:
@@ -212,6 +222,22 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             if np.max(dev3) < np.max(dev) and (free.violation < JOIN_TOL
                                                 or free.violation <= outcome.violation):
                 outcome, dev, owner, dist = free, dev3, owner3, dist3
+        if np.max(dev) > tol_n and continuity != "G2":
+            # the pieces refitted one after another meet by construction (``sequential``)
+            for seq_rounds in (0, 4):
+                try:
+                    seq = sequential.sequential_chain(cands, fitter, closed=closed,
+                                                      continuity=continuity)
+                    built = joint_fit(seq, data_pts, closed=closed, continuity=continuity,
+                                      ends=ends, limits=limits_n, scale=tol_n, rounds=seq_rounds,
+                                      owner=_owner(cands, work, len(data_pts), closed))
+                except ElasticaError:
+                    break
+                dev4, owner4, dist4 = _deviations(built.pieces, data_pts, closed)
+                if np.max(dev4) < np.max(dev) and built.violation < JOIN_TOL:
+                    outcome, dev, owner, dist = built, dev4, owner4, dist4
+                if np.max(dev) <= tol_n:
+                    break
         # only splits for the tolerance can stall (those for the blade limits come
         # within it); a chain whose joins are open counts as worse than any continuous one
         score = float(np.max(dev)) if outcome.violation < 1e-8 else np.inf
