@@ -223,14 +223,19 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                                                 or free.violation <= outcome.violation):
                 outcome, dev, owner, dist = free, dev3, owner3, dist3
         if np.max(dev) > tol_n and continuity != "G2":
-            # the pieces refitted one after another meet by construction (``sequential``)
-            for seq_rounds in (0, 4):
+            # the pieces refitted one after another meet by construction (``sequential``):
+            # projected onto the joins, then (if still outside) fitted jointly from there
+            try:
+                seq = sequential.sequential_chain(cands, fitter, closed=closed,
+                                                  continuity=continuity)
+            except ElasticaError:
+                seq = None
+            split_owner = _owner(cands, work, len(data_pts), closed)
+            for seq_rounds in (0, 4) if seq is not None else ():
                 try:
-                    seq = sequential.sequential_chain(cands, fitter, closed=closed,
-                                                      continuity=continuity)
                     built = joint_fit(seq, data_pts, closed=closed, continuity=continuity,
                                       ends=ends, limits=limits_n, scale=tol_n, rounds=seq_rounds,
-                                      owner=_owner(cands, work, len(data_pts), closed))
+                                      owner=split_owner)
                 except ElasticaError:
                     break
                 dev4, owner4, dist4 = _deviations(built.pieces, data_pts, closed)
