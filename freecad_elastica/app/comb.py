@@ -123,6 +123,9 @@ def pieces_comb(pieces, teeth=64, scale=0.0):
 def fit_comb(fit, teeth=64, scale=0.0):
     """Comb of a PlanarFit (or PlanarPiecewise) in its plane: the engine's exact
     curvature for continuous elastica, the B-spline's for anything else."""
+    if getattr(fit, "discrete", False):  # discrete pieces: their written B-splines
+        return edges_comb([(c.toShape(), False) for c in fit.bsplines], App.Placement(),
+                          teeth, scale)
     if hasattr(fit, "pieces"):
         return pieces_comb(fit.pieces, teeth, scale)
     el = fit.result.elastica

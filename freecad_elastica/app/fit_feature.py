@@ -18,14 +18,16 @@ and closed loops, G0/G1/G2 joins, blade limits): the Shape is one wire of
 B-splines, one per piece, ``Kind`` is "piecewise", the seven single-fit
 parameters are 0 and the piecewise results (``Pieces``, ``MaxDistance``,
 ``SegmentTable``, ...) are filled; in single mode those are cleared.  The
-recompute is the one ``ElasticaPiecewise`` runs (piecewise_mode).
+recompute is the one ``ElasticaPiecewise`` runs (piecewise_mode).  ``Model``
+serves both modes: piecewise "discrete" fits a chain of discrete elastica
+(G0 or G1; G2 fails with the reason in Status), each piece's B-spline
+interpolating its vertices (piecewise_discrete).
 """
 
 import FreeCAD as App
 import Part
 
 from . import edges_in, fitting, piecewise_mode
-from .errors import FitInputError
 
 MODES = ("single", "piecewise")
 
@@ -62,6 +64,9 @@ PIECEWISE = piecewise_mode.PiecewiseProperties((
      "max_length"),
     ("App::PropertyInteger", "MaxSegments", "Piecewise: most pieces the fit may use",
      "max_segments"),
+    ("App::PropertyEnumeration", "Model",
+     "continuous elastica (Brander et al.) or discrete elastica (Graiff Zurita-Kajiwara); "
+     "piecewise discrete joins are G0 or G1", "model"),
     ("App::PropertyInteger", "Samples", "Points sampled by arc length along the source",
      "samples"),
     ("App::PropertyFloat", "Tolerance",
@@ -175,9 +180,6 @@ class ElasticaFit:
     def execute_piecewise(self, obj):
         """Fit a chain of elastica (see piecewise_mode); reuse the last or the stored fit."""
         try:
-            if getattr(obj, "Model", "continuous") != "continuous":
-                raise FitInputError("the piecewise mode fits continuous elastica only: "
-                                    "set Model to continuous")
             fit = piecewise_mode.current_fit(getattr(self, "last_pieces", None), obj,
                                              self.piecewise)
         except ValueError as exc:  # FitInputError and the engine's ElasticaError
@@ -188,7 +190,7 @@ class ElasticaFit:
         obj.Placement = fit.placement
         values = _zeros(RESULTS)
         values.update(Kind="piecewise", FitDistance=float(fit.result.max_distance),
-                      Length=float(sum(el.length for el in fit.pieces)))
+                      Length=float(sum(fit.lengths())))
         values.update(piecewise_mode.result_values(fit))
         piecewise_mode.write_values(obj, values)
 

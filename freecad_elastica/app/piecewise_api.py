@@ -7,7 +7,7 @@ again if anything goes wrong.  Closed loops are accepted here.
 
 Options (keywords, defaults in :data:`piecewise_fit.DEFAULTS`):
 ``tolerance`` (mm, chain vs source), ``continuity`` "G0" | "G1" | "G2",
-``samples``, ``hold_ends``, ``no_inflection``, ``max_curvature`` (1/mm,
+``model`` "continuous" | "discrete" (discrete elastica pieces, G0 or G1), ``samples``, ``hold_ends``, ``no_inflection``, ``max_curvature`` (1/mm,
 0 = none), ``max_length`` (mm, 0 = none), ``max_segments``,
 ``spline_tolerance`` (mm, each B-spline vs its elastica), ``construction``.
 """
@@ -113,9 +113,8 @@ def segment_table(source):
         raise FitInputError("%s has no segment table: recompute it first"
                             % getattr(source, "Label", source))
     data = json.loads(text)
-    base = SegmentTable([], ())
-    extra = [c for c in data["columns"] if c not in base.columns]
-    return SegmentTable(data["rows"], extra)
+    # the stored columns as they are: a discrete chain's differ from a continuous one's
+    return SegmentTable(data["rows"], (), columns=data["columns"])
 
 
 def export_segment_table(source, path, fmt=None):

@@ -4,7 +4,9 @@ Each piece's B-spline interpolates dense points of its elastica with the
 piece's end tangents imposed, so its ends are the engine's join points and
 its end directions the engine's join tangents (one shared point and, for G1
 and G2, one shared direction per join).  The deviation from each elastica is
-measured densely, not assumed.
+measured densely, not assumed.  ``model="discrete"`` pieces (polylines of
+discrete elastica) are written by :mod:`.piecewise_discrete`: a cubic
+through each piece's vertices, the engine's vertex tangents at G1 joins.
 """
 
 import math
@@ -14,15 +16,17 @@ import FreeCAD as App
 import Part
 
 from .. import engine
-from . import geometry_out
+from . import geometry_out, piecewise_discrete
 from .errors import FitInputError
 
 CONTINUITIES = ("G0", "G1", "G2")
+MODELS = ("continuous", "discrete")
 
 #: default option values of the piecewise fit
 DEFAULTS = {
     "tolerance": 0.05,          # mm, the chain against the input samples
     "continuity": "G1",
+    "model": "continuous",      # or "discrete": Graiff Zurita-Kajiwara pieces (G0, G1 only)
     "samples": 200,
     "hold_ends": True,
     "no_inflection": False,
@@ -49,6 +53,12 @@ def options(**given):
     if opts["continuity"] not in CONTINUITIES:
         raise FitInputError("continuity must be one of %s; got %r"
                             % (CONTINUITIES, opts["continuity"]))
+    if opts["model"] not in MODELS:
+        raise FitInputError("model must be one of %s; got %r" % (MODELS, opts["model"]))
+    if opts["model"] == "discrete" and opts["continuity"] == "G2":
+        # said before any sampling or fitting; the engine refuses it too (discrete_chain)
+        raise FitInputError("continuity G2 is not available with the discrete model: a "
+                            "polyline has no curvature at a join vertex; use G1 or G0")
     for key in ("tolerance", "spline_tolerance"):
         v = float(opts[key])
         if not (math.isfinite(v) and v > 0):
@@ -82,6 +92,8 @@ def run_engine(points, opts, closed):
     extra = {}
     if "compare_bisection" in inspect.signature(func).parameters:
         extra["compare_bisection"] = False  # §5's bisection is for the bench, not for users
+    if opts["model"] != "continuous":  # only then, so an engine without ``model`` still runs
+        extra["model"] = opts["model"]
     return func(points, opts["tolerance"], continuity=opts["continuity"], closed=closed,
                 hold_ends=opts["hold_ends"], no_inflection=opts["no_inflection"],
                 max_curvature=opts["max_curvature"] or None,
@@ -157,8 +169,9 @@ class PlanarPiecewise:
 
     ``result`` the engine's PiecewiseResult (plane coordinates, mm),
     ``bsplines`` one Part B-spline per piece (plane coordinates, z = 0),
-    ``deviations`` their distance bounds from the pieces, ``placement``
-    plane -> global, ``closed``, ``options``.
+    ``deviations`` their distance bounds from the pieces (for discrete
+    pieces: from each piece's polyline), ``placement`` plane -> global,
+    ``closed``, ``options``, ``discrete``.
     """
 
     def __init__(self, curve, result, opts):
@@ -167,16 +180,30 @@ class PlanarPiecewise:
         self.options = opts
         self.placement = curve.placement
         self.closed = bool(result.closed)
-        pieces = [seg.elastica for seg in result.segments]
-        self.frames = join_frames(pieces, self.closed, result.continuity)
-        made = [piece_bspline(el, fr, opts["spline_tolerance"])
-                for el, fr in zip(pieces, self.frames)]
+        self.discrete = piecewise_discrete.is_discrete(result)
+        if self.discrete:
+            self.frames = piecewise_discrete.join_frames(result.segments, self.closed,
+                                                         result.continuity)
+            made = [piecewise_discrete.piece_bspline(seg.points, fr)
+                    for seg, fr in zip(result.segments, self.frames)]
+        else:
+            pieces = [seg.elastica for seg in result.segments]
+            self.frames = join_frames(pieces, self.closed, result.continuity)
+            made = [piece_bspline(el, fr, opts["spline_tolerance"])
+                    for el, fr in zip(pieces, self.frames)]
         self.bsplines = [c for c, _ in made]
         self.deviations = [d for _, d in made]
 
     @property
     def pieces(self):
         return [seg.elastica for seg in self.result.segments]
+
+    def lengths(self):
+        """Each piece's length (mm): the elastica's, or a discrete piece's polyline."""
+        if self.discrete:
+            return [piecewise_discrete.polyline_length(piecewise_discrete.vertices(seg))
+                    for seg in self.result.segments]
+        return [float(el.length) for el in self.pieces]
 
     def joins(self):
         """(piece, next piece) index pairs of every join, the closing one included."""
@@ -207,8 +234,9 @@ class PlanarPiecewise:
 
     def summary(self):
         r = self.result
-        return ("%d elastica piece%s (%s%s), max deviation %.3g mm (tolerance %g)%s"
-                % (len(r.segments), "" if len(r.segments) == 1 else "s", r.continuity,
+        return ("%d %selastica piece%s (%s%s), max deviation %.3g mm (tolerance %g)%s"
+                % (len(r.segments), "discrete " if self.discrete else "",
+                   "" if len(r.segments) == 1 else "s", r.continuity,
                    ", closed" if self.closed else "", r.max_distance, self.options["tolerance"],
                    "" if r.converged else "; not converged: " + r.message))
 

@@ -18,7 +18,7 @@ import json
 
 import numpy as np
 
-from . import piecewise_fit, piecewise_input
+from . import piecewise_discrete, piecewise_fit, piecewise_input
 from .errors import FitInputError
 from .feature_properties import add_missing_properties
 
@@ -49,7 +49,8 @@ class PiecewiseProperties:
     def ensure(self, obj):
         """Add the missing inputs and results (older documents gain them)."""
         add_missing_properties(obj, self.inputs, PIECEWISE_RESULTS, piecewise_fit.DEFAULTS, {
-            "Continuity": (piecewise_fit.CONTINUITIES, "continuity")})
+            "Continuity": (piecewise_fit.CONTINUITIES, "continuity"),
+            "Model": (piecewise_fit.MODELS, "model")})
         for name in ("PiecesData", "InputsKey"):
             obj.setEditorMode(name, 2)  # hidden: the proxy's memory
 
@@ -102,11 +103,16 @@ def same_inputs(a, b):
 
 
 class StoredResult:
-    """Enough of a PiecewiseResult, rebuilt from ``PiecesData`` after reopening."""
+    """Enough of a PiecewiseResult, rebuilt from ``PiecesData`` after reopening
+    (``model`` absent in older documents: continuous)."""
 
     def __init__(self, data):
         from ..engine import Elastica
-        self.segments = [_StoredSegment(Elastica.from_dict(d)) for d in data["pieces"]]
+        self.model = data.get("model", "continuous")
+        if self.model == "discrete":
+            self.segments = [piecewise_discrete.StoredDiscreteSegment(d) for d in data["pieces"]]
+        else:
+            self.segments = [_StoredSegment(Elastica.from_dict(d)) for d in data["pieces"]]
         self.closed = bool(data["closed"])
         self.continuity = data["continuity"]
         self.max_distance = float(data["max_distance"])
@@ -121,7 +127,11 @@ class _StoredSegment:
 
 def pieces_data(fit):
     r = fit.result
-    return json.dumps({"pieces": [seg.elastica.to_dict() for seg in r.segments],
+    if piecewise_discrete.is_discrete(r):  # the vertices too: a DiscreteElastica needs N
+        pieces = [piecewise_discrete.piece_data(seg) for seg in r.segments]
+    else:
+        pieces = [seg.elastica.to_dict() for seg in r.segments]
+    return json.dumps({"pieces": pieces, "model": getattr(r, "model", "continuous"),
                        "closed": bool(r.closed), "continuity": r.continuity,
                        "max_distance": float(r.max_distance), "converged": bool(r.converged),
                        "message": str(r.message)})

@@ -6,7 +6,9 @@ A piecewise fit can take a minute, so the page fits when "Fit" is pressed
 (or on OK when it has not fitted yet), never on every change.  The pieces
 are drawn as a preview outside the document and listed in the segment
 table, which "Export" writes as CSV or JSON.  The panel
-(task_panel.FitTaskPanel) owns the buttons and the transaction.
+(task_panel.FitTaskPanel) owns the buttons and the transaction.  The model
+box (continuous or discrete pieces) is added here, under the continuity
+box; an older ElasticaPiecewise has no Model property, so there it is off.
 """
 
 import html
@@ -69,7 +71,11 @@ class PiecewisePage:
         self.form = Gui.PySideUic.loadUi(resources.ui_file("piecewise_panel"))
         # a feature holds the piecewise options under its class's names (Proxy.piecewise)
         self.props = getattr(getattr(feature, "Proxy", None), "piecewise", None)
-        opts = piecewise_fit.options() if feature is None else self.props.options_of(feature)
+        self.add_model_box(feature is None or "model" in self.props.property_of)
+        try:
+            opts = piecewise_fit.options() if feature is None else self.props.options_of(feature)
+        except ValueError:  # e.g. G2 with the discrete model, set in the property editor
+            opts = self.props.options_of(feature, continuity="G1")
         self.spline_tolerance = opts["spline_tolerance"]
         self.set_widgets(opts)
         what = ", ".join(self.subnames) if self.subnames else "all edges"
@@ -84,6 +90,14 @@ class PiecewisePage:
         self.form.fitButton.clicked.connect(self.refit)
         self.form.exportButton.clicked.connect(self.export)
 
+    def add_model_box(self, enabled):
+        self.model_box = QtGui.QComboBox(self.form.fitGroup)
+        self.model_box.addItems(list(piecewise_fit.MODELS))
+        self.model_box.setEnabled(enabled)
+        self.model_box.setToolTip("discrete: Graiff Zurita-Kajiwara pieces (G0 or G1), "
+                                  "each written as a B-spline through its vertices")
+        self.form.fitGroup.layout().insertRow(2, "Model", self.model_box)
+
     # shown and hidden by the panel's mode box
     def activate(self):
         self.preview.show(self.fit)  # no fit here: it can take a minute, "Fit" starts it
@@ -95,6 +109,7 @@ class PiecewisePage:
         f = self.form
         f.toleranceBox.setValue(opts["tolerance"])
         f.continuityBox.setCurrentIndex(piecewise_fit.CONTINUITIES.index(opts["continuity"]))
+        self.model_box.setCurrentIndex(piecewise_fit.MODELS.index(opts["model"]))
         f.samplesBox.setValue(opts["samples"])
         f.maxSegmentsBox.setValue(opts["max_segments"])
         f.holdEndsBox.setChecked(opts["hold_ends"])
@@ -108,6 +123,7 @@ class PiecewisePage:
         return piecewise_fit.options(
             tolerance=f.toleranceBox.value(),
             continuity=piecewise_fit.CONTINUITIES[f.continuityBox.currentIndex()],
+            model=piecewise_fit.MODELS[self.model_box.currentIndex()],
             samples=f.samplesBox.value(), max_segments=f.maxSegmentsBox.value(),
             hold_ends=f.holdEndsBox.isChecked(), no_inflection=f.noInflectionBox.isChecked(),
             max_curvature=f.maxCurvatureBox.value(), max_length=f.maxLengthBox.value(),
@@ -119,11 +135,11 @@ class PiecewisePage:
         return all(self.fit_opts[k] == opts[k] for k in opts if k != "construction")
 
     def refit(self):
-        opts = self.options()
         self.fit, self.fit_opts = None, None
         self.form.exportButton.setEnabled(False)
         QtGui.QApplication.setOverrideCursor(QtCore.Qt.WaitCursor)
         try:
+            opts = self.options()  # G2 with the discrete model is refused here, shown below
             curve = piecewise_input.planar_curve(self.source, self.subnames, opts["samples"])
             self.fit = piecewise_fit.fit_planar(curve, opts)
             self.fit_opts = dict(opts)
@@ -139,7 +155,11 @@ class PiecewisePage:
         return self.fit is not None
 
     def current(self):
-        opts = self.options()
+        try:
+            opts = self.options()
+        except ValueError as exc:
+            self.show_error(str(exc))
+            return None
         if not self._same_fit(opts) and not self.refit():
             return None
         self.fit.options = opts

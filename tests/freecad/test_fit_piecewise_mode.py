@@ -170,14 +170,17 @@ class TestModeMigrationAndRefusals(DocTestCase):
         refused("not planar", (helix, "Edge1"), mode="piecewise")
         refused("mode must be", sk, mode="blend")
         refused("continuity", sk, mode="piecewise", continuity="G3")
-        # the discrete model has no piecewise fit: said on the feature, no engine run
+        refused("model must be", sk, mode="piecewise", model="spline")
+        # discrete pieces have no G2 (test_piecewise_discrete_mode fits them): said on the
+        # feature, no engine run
         feat = freecad_elastica.make_fit(sk, samples=40)
         spy = Spy()
         with spy.patch():
             feat.Model = "discrete"
+            feat.Continuity = "G2"
             feat.Mode = "piecewise"
             self.doc.recompute()
         self.assertEqual(spy.results, [])
         self.assertEqual(feat.Kind, "failed")
-        self.assertIn("continuous elastica only", feat.Status)
+        self.assertIn("G2 is not available with the discrete model", feat.Status)
         self.assertTrue(feat.Shape.isNull())
