@@ -75,7 +75,10 @@ def inputs_key(curve, opts):
     """What a fit depends on, as text: a digest of the options, then (JSON) the
     placement and the samples (every one, or KEY_POINTS of them evenly spread)."""
     h = hashlib.sha1()
-    h.update(repr(sorted((k, v) for k, v in opts.items() if k != "construction")).encode())
+    # the default model is left out, so documents saved before the option existed keep
+    # their digest and are not refitted on the first recompute
+    h.update(repr(sorted((k, v) for k, v in opts.items() if k != "construction"
+                         and not (k == "model" and v == "continuous"))).encode())
     h.update(b"closed" if curve.closed else b"open")
     pts = np.asarray(curve.points, float)
     step = max(1, len(pts) // KEY_POINTS)

@@ -317,3 +317,15 @@ class TestDiscreteLoopsAndRefusals(DocTestCase, DiscreteChecks):
         with self.assertRaises(ValueError) as ctx:
             piecewise_fit.options(model="discrete", continuity="G2")
         self.assertIn("use G1 or G0", str(ctx.exception))
+
+    def test_option_digest(self):
+        """Documents saved before the model option (their options lack it) keep their
+        stored pieces: the continuous model adds nothing to the digest; discrete does."""
+        from freecad_elastica.app import piecewise_mode
+        curve = piecewise_input.planar_curve(loop_sketch(self.doc), (), 40)
+        opts = piecewise_fit.options()
+        older = {k: v for k, v in opts.items() if k != "model"}
+        key = piecewise_mode.inputs_key(curve, opts)
+        self.assertEqual(key, piecewise_mode.inputs_key(curve, older))
+        discrete = piecewise_mode.inputs_key(curve, piecewise_fit.options(model="discrete"))
+        self.assertFalse(piecewise_mode.same_inputs(key, discrete))
