@@ -109,14 +109,18 @@ def test_fig10_sweep_tolerance_joins_and_count(tol):
     assert np.hypot(*(np.asarray(curves[-1].points(np.array([1.0])))[0] - pts[-1])) <= 1e-9 * L
 
 
-def test_fig10_g2_curvature_continuous():
+@pytest.mark.parametrize("tol", [2.0, 1.0])
+def test_fig10_g2_curvature_continuous(tol):
+    # at 2 mm the G2 joint fit from the first segmentation once stopped in a poor
+    # local minimum and splitting went on to 7 pieces (bisection: 4)
     pts = fig10_points(400)
     L = length_of(pts)
-    res = fit_piecewise(pts, 1.0, continuity="G2")
+    res = fit_piecewise(pts, tol, continuity="G2")
     curves = [seg.elastica for seg in res.segments]
     assert res.converged, res.message
-    assert_within(curves, pts, 1.0)
+    assert_within(curves, pts, tol)
     assert_joins(curves, False, L, g2=True)
+    assert len(curves) <= res.bisection_segments
 
 
 def test_fig10_g0_points_shared():

@@ -145,9 +145,10 @@ def test_stadium_table_rows_match_the_pieces(stadium_g1):
 
 def test_split_loop_stops_when_splitting_does_not_help(monkeypatch):
     # a joint fit that always returns its start chain moved by 0.01 (relative to the
-    # length, 25x the tolerance): no split can lower the deviation, so the loop must
-    # stop after STALL_ROUNDS fruitless splits and name the pieces, not go on to max_segments
-    import freecad_elastica.engine.piecewise.driver as driver
+    # length, 25x the tolerance): no split can lower the deviation, so each split loop
+    # (one per segmentation tried) must stop after STALL_ROUNDS fruitless splits and
+    # the fit name the pieces, not go on to max_segments
+    import freecad_elastica.engine.piecewise.refine as refine
     from freecad_elastica.engine.piecewise import pieces as pc
     from freecad_elastica.engine.piecewise.joint_fit import JointOutcome
 
@@ -162,13 +163,29 @@ def test_split_loop_stops_when_splitting_does_not_help(monkeypatch):
             moved.append(pc.rebuild(t, p))
         return JointOutcome(moved, 0.0, True, "stub", 0, 0.0)
 
-    monkeypatch.setattr(driver, "joint_fit", shifted)
+    monkeypatch.setattr(refine, "joint_fit", shifted)
     pts = circle_points(120, radius=40.0)
     res = fit_piecewise(pts, TOL, continuity="G1", compare_bisection=False, max_segments=40)
-    # one split per round: the best chain reported, then exactly STALL_ROUNDS more rounds
-    assert max(calls) - len(res.segments) == driver.STALL_ROUNDS
+    # the chain grows by one piece per round within a loop; a new loop starts smaller
+    runs, run = [], [calls[0]]
+    for n in calls[1:]:
+        if n < run[-1]:
+            runs.append(run)
+            run = []
+        run.append(n)
+    runs.append(run)
+    assert 1 <= len(runs) <= 1 + len(refine_margins())
+    for run in runs:
+        assert max(run) - min(run) == refine.STALL_ROUNDS
     assert max(calls) < 40
+    # the chain reported is the best (first) one of a loop
+    assert len(res.segments) in [min(run) for run in runs]
     assert not res.converged
     assert "splitting stopped" in res.message and "piece 0 misses tolerance" in res.message
     # the reported deviation is the shift itself, 0.01 of the circumference
     assert res.max_distance == pytest.approx(0.01 * 2 * math.pi * 40.0, rel=0.05)
+
+
+def refine_margins():
+    from freecad_elastica.engine.piecewise.driver import MARGINS
+    return MARGINS["G1"]

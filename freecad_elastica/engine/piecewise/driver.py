@@ -8,7 +8,8 @@ Pipeline:
    closed curve); a working sample of at most ``WORK_POINTS`` points, even
    in arc length, for the segmentation search.
 3. Segmentation (``segmentation``): greedy longest acceptable pieces, then
-   merges; §5's plain bisection is run on the same fitter for comparison.
+   merges; §5's plain bisection (pieces within the full tolerance) is run
+   on the same fitter for comparison.
    Single pieces are fitted by ``engine.continuous_fit.fit`` with their ends held at
    the input's points and (G1, G2) tangent angles, the same angle on both
    sides of a breakpoint, so the segmentation is already a G1 chain.
@@ -30,9 +31,22 @@ Pipeline:
    misses it is reported.  When ``STALL_ROUNDS`` splits in a row do not
    lower the largest deviation, the loop stops with the best chain seen
    and a message naming the pieces that miss the tolerance.
+6. Several segmentations go through steps 4–5, and the best chain (within
+   the tolerance, then fewest pieces, then smallest deviation) is kept.
+   First §5's plain bisection, merged and balanced (the issue's "start from
+   §5's recursive splitting, then do better"); then the greedy search on
+   the margin ladder (``MARGINS``): single pieces judged within a *margin*
+   of the tolerance, room the joins need (G2's curvature match above all).
+   Each is capped at the pieces of the best chain so far; the
+   ladder goes down to the next margin only while a chain needed splits
+   for the tolerance (the span fits are carried over).  Splitting in the
+   middle keeps the breakpoints the larger margin chose, and for G2 those
+   decide the local minimum of the joint fit: on the Fig. 10-like curve at
+   2 mm the first margin ends at 7 pieces after splits, the next searches
+   3 pieces that fit at once (0.6 mm).
 
 Decisions: G2 needs equal curvature where the single fits know nothing of
-it, so its segmentation margin is smaller (``MARGIN``).  ``hold_ends`` does
+it, so its segmentation margins are smaller.  ``hold_ends`` does
 not apply to a closed curve (it has no ends; every join, the seam too,
 gets the same continuity).  ``closed=True`` on input whose end is not at
 its start closes it with a straight return to the first point appended as
@@ -40,29 +54,24 @@ a sample; ``closed=False`` on closed input fits it as an open chain whose
 two ends happen to meet.
 """
 
+import dataclasses
 import math
 
 import numpy as np
 
 from ..errors import ElasticaError
 from ..inputs import chord_arclength, clean_points, is_closed
-from . import blade, segmentation, sequential, transitions
-from .geometry import assign_to_chain, local_frame, polyline_distance
-from .joint_fit import Ends, joint_fit
+from . import blade, refine, segmentation, transitions
+from .geometry import local_frame
+from .joint_fit import Ends
 from .result import assemble
 
 #: points of the working sample used by the segmentation search
 WORK_POINTS = 300
-#: part of the tolerance a single piece may use in the segmentation
-MARGIN = {"G0": 0.8, "G1": 0.8, "G2": 0.55}
+#: parts of the tolerance a single piece may use in the segmentation, tried in turn
+#: (the margin ladder): a rung is tried only when the one before needed splits
+MARGINS = {"G0": (0.8, 0.5), "G1": (0.8, 0.5), "G2": (0.55, 0.3, 0.15)}
 CONTINUITIES = ("G0", "G1", "G2")
-#: join residual (normalized units) below which a chain counts as continuous
-JOIN_TOL = 1e-9
-#: splits in a row that may fail to lower the largest deviation by ``STALL_GAIN``
-#: (relative) before the split loop gives up and reports the failing pieces: a
-#: G2 stadium (seed 1) once went on to 36 pieces and 13 minutes without getting better
-STALL_ROUNDS = 3
-STALL_GAIN = 0.02
 
 
 def _positive(name, value):
@@ -94,18 +103,6 @@ def _working_indices(s, closed, count):
     return np.unique(idx)
 
 
-def _deviations(pieces, pts, closed):
-    """Two-sided deviation per piece against all ``pts``, and the owner of each point."""
-    owner, _, dist = assign_to_chain(pieces, pts, closed)
-    poly = np.vstack([pts, pts[:1]]) if closed else pts  # the closing segment counts too
-    dev = np.zeros(len(pieces))
-    for i, piece in enumerate(pieces):
-        mine = dist[owner == i]
-        back = polyline_distance(piece.points(np.linspace(0.0, 1.0, 513)), poly)
-        dev[i] = max(float(np.max(mine)) if len(mine) else 0.0, float(np.max(back)))
-    return dev, owner, dist
-
-
 def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max_segments=50,
                   closed=None, hold_ends=True, no_inflection=False, max_curvature=None,
                   max_length=None, compare_bisection=True, single_fit=None):
@@ -116,8 +113,12 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     ``hold_ends``: the first and last point and (G1, G2) tangent of an open
     input are held; G0 holds the points only.  Blade limits (each optional, reported per piece):
     ``no_inflection``, ``max_curvature`` (1 / minimum bend radius),
-    ``max_length``.  ``compare_bisection`` also runs §5's plain bisection
-    and reports its piece count as ``bisection_segments``.
+    ``max_length``.  ``compare_bisection`` reports the piece count of §5's
+    plain bisection as ``bisection_segments``: split at arc-length middles
+    until every piece's single elastica (held points, and tangents for G1
+    and G2) is within the tolerance — a G0/G1 chain as it stands; for G2
+    the splitting at middles goes on until the G2 joint fit of the pieces
+    is within it (§5: "C² continuity if end-points are allowed to move").
     ``single_fit`` replaces the single-piece fitter (default
     ``engine.continuous_fit.fit``).  Returns a :class:`PiecewiseResult`.
     """
@@ -170,21 +171,10 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     after = np.array([local_frame(P, s, int(i), closed, side=1) for i in work])
     angles = (before[:, 0], after[:, 0])
     fitter = segmentation.SpanFitter(P[work], s[work], angles, closed=closed, continuity=continuity,
-                                     tolerance=tol_n, margin=MARGIN[continuity],
+                                     tolerance=tol_n, margin=1.0,
                                      limits=limits_n, single_fit=single_fit)
     fitter.jumps = np.abs(after[:, 1] - before[:, 1])
     last = len(work) - 1
-    cands = segmentation.greedy(fitter, 0, last, max_segments=max_segments,
-                                min_pieces=2 if closed else 1)
-    cands = segmentation.merge(fitter, cands, closed=closed)
-    cands = segmentation.balance(fitter, cands)
-    if continuity == "G2":
-        cands = transitions.insert(cands, fitter, tol_n, closed)
-    greedy_count = len(cands)
-    bisection_count = None
-    if compare_bisection:
-        bisection_count = len(segmentation.bisect(fitter, s[work], 0, last,
-                                                  max_segments=max_segments))
 
     ends = Ends()
     if hold_ends and not closed:
@@ -193,155 +183,65 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
         hold_angles = continuity != "G0"
         ends = Ends(P[0].copy(), float(angles[1][0]) if hold_angles else None,
                     P[-1].copy(), float(angles[0][-1]) if hold_angles else None)
-    data_pts = P[:-1] if closed else P
+    task = refine.Task(data_pts=P[:-1] if closed else P, work=work, closed=closed,
+                 continuity=continuity, ends=ends, limits=limits_n, tol=tol_n)
 
-    best, stalled = None, 0
-    while True:
-        templates = [_template(c, fitter) for c in cands]
-        outcome = joint_fit(templates, data_pts, closed=closed, continuity=continuity,
-                            ends=ends, limits=limits_n, scale=tol_n,
-                            owner=_owner(cands, work, len(data_pts), closed))
-        dev, owner, dist = _deviations(outcome.pieces, data_pts, closed)
-        if np.max(dev) > tol_n:
-            # the joint fit may end in a worse local minimum than the pieces it
-            # started from: then keep those pieces, only made exactly continuous
-            plain = joint_fit(templates, data_pts, closed=closed, continuity=continuity,
-                              ends=ends, limits=limits_n, scale=tol_n, rounds=0,
-                              owner=_owner(cands, work, len(data_pts), closed))
-            dev2, owner2, dist2 = _deviations(plain.pieces, data_pts, closed)
-            # ... but only a chain that is continuous (the projection can fail for G2)
-            if np.max(dev2) < np.max(dev) and (plain.violation < JOIN_TOL
-                                                 or plain.violation <= outcome.violation):
-                outcome, dev, owner, dist = plain, dev2, owner2, dist2
-        if np.max(dev) > tol_n and continuity == "G2":
-            # G2 transitions (``transitions``) need their joins to slide: the
-            # samples are then re-assigned to the nearest piece between rounds
-            free = joint_fit(templates, data_pts, closed=closed, continuity=continuity,
-                             ends=ends, limits=limits_n, scale=tol_n)
-            dev3, owner3, dist3 = _deviations(free.pieces, data_pts, closed)
-            if np.max(dev3) < np.max(dev) and (free.violation < JOIN_TOL
-                                                or free.violation <= outcome.violation):
-                outcome, dev, owner, dist = free, dev3, owner3, dist3
-        if np.max(dev) > tol_n and continuity != "G2":
-            # the pieces refitted one after another meet by construction (``sequential``):
-            # projected onto the joins, then (if still outside) fitted jointly from there
-            try:
-                seq = sequential.sequential_chain(cands, fitter, closed=closed,
-                                                  continuity=continuity)
-            except ElasticaError:
-                seq = None
-            split_owner = _owner(cands, work, len(data_pts), closed)
-            for seq_rounds in (0, 4) if seq is not None else ():
-                try:
-                    built = joint_fit(seq, data_pts, closed=closed, continuity=continuity,
-                                      ends=ends, limits=limits_n, scale=tol_n, rounds=seq_rounds,
-                                      owner=split_owner)
-                except ElasticaError:
-                    break
-                dev4, owner4, dist4 = _deviations(built.pieces, data_pts, closed)
-                if np.max(dev4) < np.max(dev) and built.violation < JOIN_TOL:
-                    outcome, dev, owner, dist = built, dev4, owner4, dist4
-                if np.max(dev) <= tol_n:
-                    break
-        # only splits for the tolerance can stall (those for the blade limits come
-        # within it); a chain whose joins are open counts as worse than any continuous one
-        score = float(np.max(dev)) if outcome.violation < 1e-8 else np.inf
-        if best is None or score <= tol_n or score < (1.0 - STALL_GAIN) * best[0]:
-            best, stalled = (score, outcome, list(cands), owner, dist, dev), 0
-        else:
-            stalled += 1
-        split = _next_split(outcome.pieces, cands, dev, tol_n, limits_n, fitter)
-        if split is None or len(cands) >= max_segments or stalled >= STALL_ROUNDS:
+    # §5's plain bisection (pieces within the full tolerance) is the first
+    # segmentation tried, merged and balanced: the search starts from it
+    plain = fitter
+    halves = segmentation.bisect(plain, s[work], 0, last, max_segments=max_segments)
+    bisection_count, best, fits = None, None, 0
+    if compare_bisection:
+        bisection_count = len(halves)
+        if continuity == "G2":
+            # held ends make the halves a G1 chain: for G2 the bisection goes on
+            # splitting at middles until the G2 joint fit of its pieces is within
+            found = refine.split_loop(task, plain, halves, max_segments, split_all=True)
+            bisection_count = found.pieces
+            best = found if found.pieces <= max_segments else None
+
+    def segmentations():
+        yield plain, halves
+        current = plain
+        for margin in MARGINS[continuity]:
+            current = current.with_margin(margin)
+            yield current, segmentation.greedy(current, 0, last, max_segments=max_segments,
+                                               min_pieces=2 if closed else 1)
+
+    for rung, (judge, cands) in enumerate(segmentations()):
+        cands = segmentation.merge(judge, cands, closed=closed)
+        cap = max_segments
+        if best is not None and best.converged:
+            # a later segmentation must need no more pieces (then the smaller deviation wins:
+            # the true joins of a chain of elastica against a bisection's that merely pass)
+            cap = min(cap, best.pieces)
+            if len(cands) > cap:
+                fits += judge.fits
+                break  # a smaller margin would only search more pieces
+        cands = segmentation.balance(judge, cands)
+        if continuity == "G2":
+            cands = transitions.insert(cands, judge, tol_n, closed)
+        if len(cands) > cap:
+            fits += judge.fits
+            if best is None:
+                continue  # the bisection's pieces exceed max_segments: not a start
             break
-        worst, k = split
-        c = cands[worst]
-        cands[worst:worst + 1] = [fitter(c.i, k), fitter(k, c.j)]
-
-    if stalled >= STALL_ROUNDS:
-        # the last splits made nothing better: report the best chain seen, not the last
-        _, outcome, cands, owner, dist, dev = best
-    res = assemble(outcome, cands, data_pts, owner, dist, dev, closed=closed,
-                   continuity=continuity, limits=limits, tolerance=tol, centre=centre,
-                   scale=L, greedy_count=greedy_count, bisection_count=bisection_count,
-                   fits=fitter.fits, hold_ends=hold_ends and not closed)
-    if stalled >= STALL_ROUNDS and not res.converged:
+        found = refine.split_loop(task, judge, cands, cap)
+        fits += judge.fits
+        if best is None or found.better_than(best):
+            best = found
+        if rung and found.converged and not found.tol_splits:
+            break  # met without a split for the tolerance: a smaller margin gives no fewer
+    best = refine.merge_pass(task, plain, best)
+    res = assemble(best.outcome, best.cands, task.data_pts, best.owner, best.dist, best.dev,
+                   closed=closed, continuity=continuity, limits=limits, tolerance=tol,
+                   centre=centre, scale=L, greedy_count=best.search_count,
+                   bisection_count=bisection_count, fits=fits,
+                   hold_ends=hold_ends and not closed)
+    if best.stalled and not res.converged:
         res.message = ("splitting stopped: %d splits in a row did not lower the largest "
-                       "deviation (%.3g); %s" % (STALL_ROUNDS, float(np.max(dev) * L),
+                       "deviation (%.3g); %s" % (refine.STALL_ROUNDS, float(np.max(best.dev) * L),
                                                  res.message))
     return res
 
 
-def _next_split(pieces, cands, dev, tol_n, limits_n, fitter):
-    """(piece, working index) of the next split, or None when nothing splitting can mend.
-
-    First the piece furthest outside the tolerance, split in the middle
-    (§5).  Then the blade limits that splitting always mends, because every
-    sub-arc of an elastica is an elastica: a piece longer than
-    ``max_length`` is cut in the middle, a piece with an inflection inside
-    at its (first) inflection point, which then becomes a join with
-    curvature 0 on both sides.  (A too large curvature is not mended by
-    cutting; it is reported.)  Pieces shorter than two ``MIN_SPAN`` are
-    not cut; for the tolerance their longer neighbour is cut instead.
-    """
-    def cut(i, t):
-        c = cands[i]
-        lo, hi = c.i + segmentation.MIN_SPAN, c.j - segmentation.MIN_SPAN
-        if hi < lo:
-            return None
-        if t is None:
-            return i, (c.i + c.j) // 2
-        p = np.asarray(pieces[i].points(np.array([t])))[0]
-        span = fitter.span_points(c.i, c.j)
-        k = c.i + int(np.argmin(np.hypot(*(span - p).T)))
-        return i, min(max(k, lo), hi)
-
-    m = len(cands)
-    for i in np.argsort(-dev):
-        if dev[i] <= tol_n:
-            break
-        # a piece too short to cut is often the victim of a long neighbour that
-        # reaches past a change of the curve: then that neighbour is cut
-        near = [j % m for j in (i - 1, i + 1) if fitter.closed or 0 <= j < m]
-        near.sort(key=lambda j: cands[j].i - cands[j].j)
-        for j in [int(i)] + near:
-            found = cut(j, None)
-            if found:
-                return found
-    for i, piece in enumerate(pieces):
-        if limits_n.max_length is not None and \
-                float(piece.length) > limits_n.max_length * (1 + 1e-9):
-            found = cut(i, None)
-            if found:
-                return found
-        if limits_n.no_inflection:
-            t = blade.inflection_parameter(piece)
-            if t is not None:
-                found = cut(i, t)
-                if found:
-                    return found
-    return None
-
-
-def _owner(cands, work, n_data, closed):
-    """Piece index of every input sample from the breakpoints (working indices → input)."""
-    owner = np.zeros(n_data, dtype=int)
-    n_work = len(work) - 1 if closed else len(work)
-    for p, c in enumerate(cands):
-        lo = work[c.i % n_work] + (c.i // n_work) * n_data if closed else work[c.i]
-        hi = work[c.j % n_work] + (c.j // n_work) * n_data if closed else work[c.j]
-        idx = np.arange(lo, hi + 1)
-        owner[idx % n_data if closed else idx] = p
-    return owner
-
-
-def _template(cand, fitter):
-    """The start curve of a piece for the joint fit (a free fit if the held one failed)."""
-    if cand.elastica is not None:
-        return cand.elastica
-    pts = fitter.span_points(cand.i, cand.j)
-    try:
-        return fitter.single_fit(pts, fix_endpoints=False, fix_tangents=False,
-                                 tangents=None).elastica
-    except (ValueError, ArithmeticError) as exc:
-        raise ElasticaError("no elastica could be fitted to piece %d..%d of the working sample: %s"
-                            % (cand.i, cand.j, exc)) from None

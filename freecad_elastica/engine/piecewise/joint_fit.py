@@ -201,7 +201,8 @@ def _piece_data(owner, tau, pts, lengths, per_piece):
 
 
 def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
-              rounds=4, per_piece=PER_PIECE, max_eval=300, max_iter=20, xtol=1e-13, owner=None):
+              rounds=4, per_piece=PER_PIECE, max_eval=300, max_iter=20, xtol=1e-13, owner=None,
+              weights=None):
     """Fit the chain started at ``templates`` to ``pts`` (normalized coordinates).
 
     ``scale`` is the distance regarded as O(1) in the objective (the
@@ -211,7 +212,8 @@ def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
     re-projected between rounds; without it samples are re-assigned to the
     nearest continued piece.  (The distance objective is flat along the
     chain where a join slides, so the split, not the solver, decides where
-    the joins go.)
+    the joins go.)  ``weights`` (one per sample, default 1) multiply the
+    samples' quadrature weights: the driver's minimax reweighting.
     """
     pts = np.asarray(pts, dtype=float)
     chain = _Chain(templates, closed, continuity, ends, limits)
@@ -229,6 +231,8 @@ def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
     for _ in range(max(rounds, 0)):
         lengths = [pc.length_and_grad(p)[0] for p in chain.build(x)]
         data = _piece_data(owner, tau, pts, lengths, per_piece)
+        if weights is not None:
+            data = [(sel, t, w * weights[sel]) for sel, t, w in data]
         res = _residuals(chain, data, pts, scale)
         charted = ChartedProblem(chain, res)
         y, ev, ok, message = gauss_newton(charted.residuals, charted.y0(x),

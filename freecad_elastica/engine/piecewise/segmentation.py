@@ -9,7 +9,8 @@ margin leaves room for the joint fit, which must also satisfy the join
 constraints (for G2 a curvature match that the single fits ignore).
 
 * ``bisect`` is §5's recipe: fit, measure, split in the middle (of arc
-  length) until every piece passes.  Its count is reported beside ours.
+  length) until every piece is within the tolerance.  Its count is
+  reported beside ours.
 * ``greedy`` takes from each breakpoint the longest acceptable span, found
   by galloping and bisection on the end index, so splits go where the
   curve wants them rather than at middles; when acceptability is
@@ -289,6 +290,33 @@ class SpanFitter:
             return cold
         return c
 
+    def with_margin(self, margin):
+        """A fitter like this one judging at ``margin``, its cache carried over where still valid.
+
+        A span kept: one whose verdict cannot change (within the new margin
+        and the limits, or rejected at the old, larger margin).  A span that
+        passed at the old margin but not at the new one is fitted again:
+        its warm fit stopped at the first start that passed then.
+        """
+        new = SpanFitter(self.pts, self.s, (self.end_angles, self.start_angles),
+                         closed=self.closed, continuity="G0" if not self.fix_tangents else "G1",
+                         tolerance=self.tolerance, margin=margin, limits=self.limits,
+                         single_fit=self.single_fit, search=self.search)
+        new.jumps = self.jumps
+        for key, c in self.cache.items():
+            limits_ok = all(c.blade.values())
+            if c.elastica is not None and c.deviation <= margin * self.tolerance and limits_ok:
+                new.cache[key] = dataclasses.replace(c, ok=True)
+            elif not c.ok:
+                new.cache[key] = c
+            else:
+                continue
+            if key in self.thorough:
+                new.thorough.add(key)
+            if key in self.confirmed:
+                new.confirmed.add(key)
+        return new
+
     def _judge(self, i, j, curve, pts):
         _, d_in = foot_points(curve, pts)
         d_out = polyline_distance(curve.points(np.linspace(0.0, 1.0, 2 * len(pts) + 65)), pts)
@@ -310,13 +338,26 @@ def _split_index(s, i, j, n, closed, L):
 
 
 def bisect(fitter, s, first, last, *, max_segments):
-    """§5's recursive splitting at the middle: the list of candidates, in order."""
+    """§5's recursive splitting at the middle: the list of candidates, in order.
+
+    Plain, as in §5: a piece is accepted when its single elastica (held
+    points, and tangents for G1/G2) is within the *full* tolerance and the
+    blade limits — not within the search's margin — and a rejection is the
+    full fitter's (``SpanFitter.confirm``), so the count it gives is not
+    inflated by a cheap verdict.
+    """
     L = float(s[-1])
     out = []
 
+    def plain(c):
+        return c.elastica is not None and c.deviation <= fitter.tolerance \
+            and all(c.blade.values())
+
     def rec(i, j):
         c = fitter(i, j)
-        if c.ok or j - i < 2 * MIN_SPAN or len(out) + 1 >= max_segments * 4:
+        if not plain(c):
+            c = fitter.confirm(i, j)
+        if plain(c) or j - i < 2 * MIN_SPAN or len(out) + 1 >= max_segments * 4:
             out.append(c)
             return
         k = _split_index(s, i, j, fitter.n, fitter.closed, L)
