@@ -2,11 +2,12 @@
 
 The G2 joint fit (``joint_fit`` with continuity "G2") is a constrained
 Gauss–Newton whose curvature rows are linearized at the start.  Started
-from single fits with held points and tangents — a G1 chain whose
-curvature jumps at every join by O(1/L) — its first steps have to move
-the pieces far, the linearization is poor, and it stops infeasible
-(measured: the two-piece G1 chain of the Fig. 10-like curve at 4 mm, join
-constraints violated by 0.76 after any number of rounds).
+from a G1 chain — single fits with held points and tangents, or a G1
+joint fit — whose curvature jumps at every join by O(1/L), its first
+steps have to move the pieces far, the linearization is poor, and it
+stops infeasible (measured: from the two-piece G1 joint fit of the
+Fig. 10-like curve at 4 mm, join constraints violated by 0.76 after 4 or
+10 rounds; ``tests/engine/test_piecewise_search.py`` starts there).
 
 Here the chain stays G1 (points and tangents as hard constraints) while
 the curvature jump Δκ at each join enters the least-squares objective as
