@@ -54,7 +54,6 @@ a sample; ``closed=False`` on closed input fits it as an open chain whose
 two ends happen to meet.
 """
 
-import dataclasses
 import math
 
 import numpy as np
