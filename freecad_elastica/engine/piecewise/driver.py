@@ -183,27 +183,27 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
         ends = Ends(P[0].copy(), float(angles[1][0]) if hold_angles else None,
                     P[-1].copy(), float(angles[0][-1]) if hold_angles else None)
     task = refine.Task(data_pts=P[:-1] if closed else P, work=work, closed=closed,
-                 continuity=continuity, ends=ends, limits=limits_n, tol=tol_n)
+                       continuity=continuity, ends=ends, limits=limits_n, tol=tol_n)
 
     # §5's plain bisection (pieces within the full tolerance) is the first
     # segmentation tried, merged and balanced: the search starts from it
-    plain = fitter
-    halves = segmentation.bisect(plain, s[work], 0, last, max_segments=max_segments)
-    bisection_count, best, fits = None, None, 0
+    halves = segmentation.bisect(fitter, s[work], 0, last, max_segments=max_segments)
+    bisection_count, best, judges = None, None, [fitter]
     if compare_bisection:
         bisection_count = len(halves)
         if continuity == "G2":
             # held ends make the halves a G1 chain: for G2 the bisection goes on
             # splitting at middles until the G2 joint fit of its pieces is within
-            found = refine.split_loop(task, plain, halves, max_segments, split_all=True)
+            found = refine.split_loop(task, fitter, halves, max_segments, split_all=True)
             bisection_count = found.pieces
             best = found if found.pieces <= max_segments else None
 
     def segmentations():
-        yield plain, halves
-        current = plain
+        yield fitter, halves
+        current = fitter
         for margin in MARGINS[continuity]:
             current = current.with_margin(margin)
+            judges.append(current)
             yield current, segmentation.greedy(current, 0, last, max_segments=max_segments,
                                                min_pieces=2 if closed else 1)
 
@@ -215,23 +215,21 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             # the true joins of a chain of elastica against a bisection's that merely pass)
             cap = min(cap, best.pieces)
             if len(cands) > cap:
-                fits += judge.fits
                 break  # a smaller margin would only search more pieces
         cands = segmentation.balance(judge, cands)
         if continuity == "G2":
             cands = transitions.insert(cands, judge, tol_n, closed)
         if len(cands) > cap:
-            fits += judge.fits
             if best is None:
                 continue  # the bisection's pieces exceed max_segments: not a start
             break
         found = refine.split_loop(task, judge, cands, cap)
-        fits += judge.fits
         if best is None or found.better_than(best):
             best = found
         if rung and found.converged and not found.tol_splits:
             break  # met without a split for the tolerance: a smaller margin gives no fewer
-    best = refine.merge_pass(task, plain, best)
+    fits = sum(j.fits for j in judges)  # the search's span fits (the merge pass's not counted)
+    best = refine.merge_pass(task, fitter, best)
     res = assemble(best.outcome, best.cands, task.data_pts, best.owner, best.dist, best.dev,
                    closed=closed, continuity=continuity, limits=limits, tolerance=tol,
                    centre=centre, scale=L, greedy_count=best.search_count,
