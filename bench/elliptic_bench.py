@@ -29,8 +29,8 @@ import scipy.special as sps
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from freecad_elastica.engine import elliptic  # noqa: E402
-from freecad_elastica.engine.elastica import Elastica, basic_zeta_partials  # noqa: E402
+from freecad_elastica.engine.continuous import elliptic  # noqa: E402
+from freecad_elastica.engine.continuous.elastica import Elastica, basic_zeta_partials  # noqa: E402
 
 
 def median_us(func, number=200, repeat=7):

@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(freecad-python3 python3-numpy python3-scipy python3-nlopt python3-pytest
-          python3-matplotlib python3-mpmath xvfb xauth)
+          python3-matplotlib python3-mpmath python3-hypothesis python3-distributed
+          python3-dask python3-pytest-xdist xvfb xauth)
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

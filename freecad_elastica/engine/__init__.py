@@ -10,10 +10,10 @@ Public names (kept stable; other parts of the product and outside checks use the
 """
 
 from .errors import ElasticaError  # noqa: F401
-from .elastica import Elastica  # noqa: F401
-from .circular_arc import CircularArc  # noqa: F401
-from .initializer import InitialGuess, initial_guess  # noqa: F401
+from .continuous.elastica import Elastica  # noqa: F401
+from .continuous.circular_arc import CircularArc  # noqa: F401
+from .continuous.initializer import InitialGuess, initial_guess  # noqa: F401
 from .design import DesignResult, design  # noqa: F401
 from .discrete import DiscreteElastica, fit_discrete  # noqa: F401
-from .continuous_fit import fit  # noqa: F401
+from .continuous.fit import fit  # noqa: F401
 from .piecewise import PiecewiseResult, fit_piecewise  # noqa: F401

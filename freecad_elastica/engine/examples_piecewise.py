@@ -27,7 +27,7 @@ CHAIN_SHAPES = ((0.7, 0.3, 1.6, 40.0), (1.3, 0.2, 0.9, 60.0), (0.5, -0.5, 1.5, 5
 def three_elastica_chain(shapes=CHAIN_SHAPES, elastica_class=None):
     """The list of three Elastica joined G1, the first starting at the origin along +x."""
     if elastica_class is None:
-        from .elastica import Elastica as elastica_class
+        from .continuous.elastica import Elastica as elastica_class
     chain = []
     end, angle = np.zeros(2), 0.0
     for k, s0, ell, S in shapes:

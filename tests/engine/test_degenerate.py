@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from freecad_elastica.engine import ElasticaError, initial_guess
-from freecad_elastica.engine.degenerate import detect_degenerate, fit_circle_arc, fit_line
+from freecad_elastica.engine.continuous.degenerate import detect_degenerate, fit_circle_arc, fit_line
 from freecad_elastica.engine.objective import Sample
 
 

@@ -8,7 +8,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from freecad_elastica.engine.discrete import DiscreteElastica
-from freecad_elastica.engine import elliptic
+from freecad_elastica.engine.continuous import elliptic
 from freecad_elastica.engine.discrete.potential import theta_partials, theta_potential
 from freecad_elastica.engine.errors import ElasticaError
 

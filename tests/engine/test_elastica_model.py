@@ -1,4 +1,4 @@
-"""The 7-parameter model (engine/elastica.py, engine/circular_arc.py).
+"""The 7-parameter model (engine/continuous/elastica.py, engine/continuous/circular_arc.py).
 
 Every check is against an independent computation: finite differences of the
 points, the pendulum equation (2.2), mpmath's Jacobi functions and complete
@@ -13,7 +13,7 @@ import pytest
 from scipy.integrate import quad
 
 from freecad_elastica.engine import CircularArc, Elastica
-from freecad_elastica.engine.elastica import PARAM_NAMES, basic_zeta, basic_zeta_partials
+from freecad_elastica.engine.continuous.elastica import PARAM_NAMES, basic_zeta, basic_zeta_partials
 from freecad_elastica.engine.errors import ElasticaError
 
 K_LIST = [0.2, 0.5, 0.7071, 0.9089, 0.99, 1.0, 1.01, 1.5, 3.0,
@@ -183,7 +183,7 @@ def test_appendix_b_formula_needs_k_prime_squared():
     """Appendix B's ∂ζ/∂k holds with 2/k'² in front (the printed 2/k² does not)."""
     s = np.linspace(-3, 3, 31)
     for k in (0.3, 0.8, 1.3, 2.0):
-        from freecad_elastica.engine.elliptic import jacobi, ellip_e
+        from freecad_elastica.engine.continuous.elliptic import jacobi, ellip_e
         S, C, D = jacobi(s, k)
         E = ellip_e(s, k)
         kp2 = 1 - k * k
@@ -293,7 +293,7 @@ def test_fit_shape_partials_from_one_evaluation():
     """fit_reduced.shape_partials (ζ, ∂ζ/∂s, ∂ζ/∂k as complex numbers and θ at the
     ends, all from one evaluation) against central differences of basic_zeta and
     of the tangent angle, negative k (the mirror image) included."""
-    from freecad_elastica.engine.fit_reduced import shape_partials
+    from freecad_elastica.engine.continuous.fit_reduced import shape_partials
     s = np.linspace(-5, 7, 41)
     for k in (-1.3, -0.4, 0.0, 0.3, 0.95, 1.0, 1.2, 4.0):
         Z, Zs, Zk, (th, ths, thk) = shape_partials(s, k, 2)

@@ -1,4 +1,4 @@
-"""Jacobi functions and integrals (engine/elliptic.py) against independent references.
+"""Jacobi functions and integrals (engine/continuous/elliptic.py) against independent references.
 
 References: mpmath at 25 digits (mpmath.ellipfun takes m = k² and handles m > 1
 itself, so it checks the Appendix A extension independently), scipy.integrate.quad
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from freecad_elastica.engine import elliptic
+from freecad_elastica.engine.continuous import elliptic
 from freecad_elastica.engine.errors import ElasticaError
 
 

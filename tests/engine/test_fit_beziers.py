@@ -12,7 +12,7 @@ import pytest
 
 from freecad_elastica.engine import Elastica, fit
 from freecad_elastica.engine.examples import BEZIERS, bezier_points
-from freecad_elastica.engine.elliptic import quarter_period
+from freecad_elastica.engine.continuous.elliptic import quarter_period
 
 MODES = {
     "free": dict(),
@@ -61,7 +61,7 @@ def exhaustive_objective(pts, mode):
     two objectives — and R4 = sqrt(2F/L³) — are the same definition.
     """
     import importlib
-    cf = importlib.import_module("freecad_elastica.engine.continuous_fit")
+    cf = importlib.import_module("freecad_elastica.engine.continuous.fit")
     problem = cf._Problem(pts, mode, None)
     solved = []
     for q in _grid_shapes():

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from freecad_elastica.engine import Elastica
-from freecad_elastica.engine.fit_chart import IntrinsicChart, curvature_data
+from freecad_elastica.engine.continuous.fit_chart import IntrinsicChart, curvature_data
 
 KS = [0.2, 0.5, 0.7071, 0.9089, 0.99, 1.0, 1.01, 1.5, 3.0]
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from freecad_elastica.engine import Elastica, fit, initial_guess
-from freecad_elastica.engine.elliptic import quarter_period
+from freecad_elastica.engine.continuous.elliptic import quarter_period
 
 K_VALUES = (0.2, 0.5, 0.7071, 0.9089, 0.99, 1.0, 1.01, 1.5, 3.0)
 

@@ -19,7 +19,7 @@ from scipy.special import ellipj, ellipk
 
 from freecad_elastica.engine import ElasticaError, initial_guess
 from freecad_elastica.engine.examples import BEZIERS, bezier_points
-from freecad_elastica.engine.initializer_phase import monotone_turns, s_from_amplitude
+from freecad_elastica.engine.continuous.initializer_phase import monotone_turns, s_from_amplitude
 
 KS = [0.2, 0.5, 0.7071, 0.9089, 0.99, 1.0, 1.01, 1.5, 3.0]
 FRACTIONS = [0.3, 1.0, 2.0]      # length in periods (k = 1: in units of 4)
@@ -341,7 +341,7 @@ def test_counting_branches_recover_s0_and_ell(k, s0_frac):
     The recovered s₀ may differ from the truth by whole periods (same curve);
     ℓ must be exact.
     """
-    from freecad_elastica.engine.initializer_phase import phase_by_counting
+    from freecad_elastica.engine.continuous.initializer_phase import phase_by_counting
     P, S = period(k), 1.7
     s0, ell = (s0_frac - 0.75) * P, 1.3 * P     # k = 1: starts on both sides of s = 0
     s = s0 + ell * np.linspace(0, 1, 3000)

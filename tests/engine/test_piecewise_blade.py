@@ -117,7 +117,7 @@ def test_unreachable_curvature_limit_names_the_piece(fig10):
 
 
 def test_exact_inflection_check_agrees_with_sampling():
-    from freecad_elastica.engine.elastica import Elastica
+    from freecad_elastica.engine.continuous.elastica import Elastica
     for k, s0, ell in [(0.6, 0.2, 1.0), (0.6, 0.2, 2.0), (0.9, -1.0, 0.5), (1.4, 0.0, 3.0),
                        (0.3, 1.5, 0.3)]:
         e = Elastica(k, s0, ell, 10.0, 0.3, 1.0, 2.0)

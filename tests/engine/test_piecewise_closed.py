@@ -14,8 +14,8 @@ import math
 import numpy as np
 import pytest
 
-from freecad_elastica.engine.circular_arc import CircularArc
-from freecad_elastica.engine.elastica import Elastica
+from freecad_elastica.engine.continuous.circular_arc import CircularArc
+from freecad_elastica.engine.continuous.elastica import Elastica
 from freecad_elastica.engine.examples_piecewise import (circle_points, rounded_box_points,
                                                          stadium_points)
 from freecad_elastica.engine.piecewise import fit_piecewise

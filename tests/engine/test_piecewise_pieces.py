@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from freecad_elastica.engine.elastica import Elastica
+from freecad_elastica.engine.continuous.elastica import Elastica
 from freecad_elastica.engine.piecewise import pieces as pc
 from freecad_elastica.engine.piecewise.blade import BladeLimits
 from freecad_elastica.engine.piecewise.joint_fit import Ends, joint_fit

@@ -11,7 +11,7 @@ Distances are measured here by dense sampling, not taken from the fit.
 
 import numpy as np
 
-from freecad_elastica.engine.elastica import Elastica
+from freecad_elastica.engine.continuous.elastica import Elastica
 from freecad_elastica.engine.examples import bezier_points
 from freecad_elastica.engine.examples_piecewise import fig10_points
 from freecad_elastica.engine.inputs import chord_arclength

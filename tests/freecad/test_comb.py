@@ -87,7 +87,7 @@ class TestPiecesComb(unittest.TestCase):
     def test_chain_of_two_arcs(self):
         """The comb of a piecewise fit runs along every piece with its own curvature:
         two arcs of radius 40 (left) and 30 (right), teeth 100 mm per 1/mm."""
-        from freecad_elastica.engine.circular_arc import CircularArc
+        from freecad_elastica.engine.continuous.circular_arc import CircularArc
         arcs = [CircularArc.through((0.0, 0.0), 0.0, 1 / 40, 20 * math.pi),
                 CircularArc.through((40.0, 40.0), math.pi / 2, -1 / 30, 15 * math.pi)]
         c = comb.pieces_comb(arcs, teeth=35, scale=100.0)

@@ -262,7 +262,7 @@ class TestPiecewiseRefusals(DocTestCase):
     def known_fit(self):
         """The two arcs the sketch is made of, as a finished fit (no engine run)."""
         from freecad_elastica.app.piecewise_feature import _StoredResult
-        from freecad_elastica.engine.circular_arc import CircularArc
+        from freecad_elastica.engine.continuous.circular_arc import CircularArc
         arcs = [CircularArc.through((0.0, 0.0), 0.0, 1 / 40, 20 * math.pi),
                 CircularArc.through((40.0, 40.0), math.pi / 2, -1 / 30, 15 * math.pi)]
         data = {"pieces": [a.to_dict() for a in arcs], "closed": False, "continuity": "G1",

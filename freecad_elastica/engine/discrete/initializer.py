@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from .. import elliptic
+from ..continuous import elliptic
 from ..errors import ElasticaError
 from ..inputs import clean_points
 from .model import DiscreteElastica

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .. import elliptic
+from ..continuous import elliptic
 from ..errors import ElasticaError
 from .shape import shape_frame
 

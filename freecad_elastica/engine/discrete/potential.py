@@ -30,7 +30,7 @@ u = u_r + 4K·j that :func:`..elliptic.evaluate` reports: Θ = π·j + Θ_r with
 
 import numpy as np
 
-from .. import elliptic
+from ..continuous import elliptic
 
 
 def _theta(ev, k):

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from .. import elliptic
+from ..continuous import elliptic
 from .potential import theta_potential
 
 K_GRID = (0.15, 0.35, 0.55, 0.7, 0.8, 0.88, 0.93, 0.97, 0.99, 0.999,

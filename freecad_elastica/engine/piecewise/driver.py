@@ -10,7 +10,7 @@ Pipeline:
 3. Segmentation (``segmentation``): greedy longest acceptable pieces, then
    merges; §5's plain bisection (pieces within the full tolerance) is run
    on the same fitter for comparison.
-   Single pieces are fitted by ``engine.continuous_fit.fit`` with their ends held at
+   Single pieces are fitted by ``engine.continuous.fit.fit`` with their ends held at
    the input's points and (G1, G2) tangent angles, the same angle on both
    sides of a breakpoint, so the segmentation is already a G1 chain.
 4. Joint fit (``joint_fit``) of the whole chain against (a thinning of)
@@ -86,7 +86,7 @@ def _positive(name, value):
 
 
 def _lead_fit(pts, *, fix_endpoints, fix_tangents, tangents):
-    from ..continuous_fit import fit
+    from ..continuous.fit import fit
     return fit(pts, fix_endpoints=fix_endpoints, fix_tangents=fix_tangents,
                tangents=tangents if fix_tangents else None)
 
@@ -119,7 +119,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     the splitting at middles goes on until the G2 joint fit of the pieces
     is within it (§5: "C² continuity if end-points are allowed to move").
     ``single_fit`` replaces the single-piece fitter (default
-    ``engine.continuous_fit.fit``).  Returns a :class:`PiecewiseResult`.
+    ``engine.continuous.fit.fit``).  Returns a :class:`PiecewiseResult`.
     """
     if continuity not in CONTINUITIES:
         raise ElasticaError("continuity must be one of %s; got %r" % (", ".join(CONTINUITIES),

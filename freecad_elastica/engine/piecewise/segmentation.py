@@ -33,7 +33,7 @@ import numpy as np
 from . import blade
 from .geometry import foot_points, polyline_distance
 from .joint_fit import Ends, joint_fit
-from ..initializer import initial_guess
+from ..continuous.initializer import initial_guess
 
 #: fewest working samples on a span (the single fit needs at least four distinct points)
 MIN_SPAN = 5
@@ -103,7 +103,7 @@ class Candidate:
 class SpanFitter:
     """Fits spans of the working sample once each (cached) and judges them.
 
-    A cold single fit (``single_fit``, by default ``engine.continuous_fit.fit`` with its
+    A cold single fit (``single_fit``, by default ``engine.continuous.fit.fit`` with its
     multi-start search) costs seconds; the search makes dozens of fits of
     overlapping spans.  So a span is first fitted *warm*: fitted spans that
     overlap it most (or the piece that ends where it starts) are re-cut to

@@ -62,11 +62,11 @@ import numpy as np
 
 from .degenerate import arc_from_sample, line_from_sample, detect_degenerate
 from .elastica import Elastica, basic_zeta
-from .errors import ElasticaError
+from ..errors import ElasticaError
 from .initializer_phase import counting_amplitudes, phase_by_tangent, s_from_amplitude
-from .inputs import clean_points
-from .objective import Sample, objective, r4
-from .sampled_geometry import estimate_geometry
+from ..inputs import clean_points
+from ..objective import Sample, objective, r4
+from ..sampled_geometry import estimate_geometry
 
 #: |k − 1| below which the other branch (k ↦ 1/k) is also tried
 BORDER = 0.15

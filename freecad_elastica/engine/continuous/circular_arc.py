@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from .elastica import Elastica, _finite, _stack
-from .errors import ElasticaError
+from ..errors import ElasticaError
 
 __all__ = ["CircularArc"]
 

@@ -34,7 +34,7 @@ import math
 import numpy as np
 
 from .elliptic import _parity, evaluate, quarter_period
-from .errors import ElasticaError
+from ..errors import ElasticaError
 
 __all__ = ["basic_zeta", "basic_zeta_partials", "basic_theta", "Elastica", "PARAM_NAMES"]
 

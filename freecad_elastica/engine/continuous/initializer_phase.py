@@ -42,7 +42,7 @@ import math
 import numpy as np
 
 from .elliptic import ellip_f
-from .inputs import trapezoid_weights
+from ..inputs import trapezoid_weights
 
 #: samples used by the tangent-phase least squares at most
 TANGENT_SAMPLES = 257

@@ -56,7 +56,7 @@ import scipy.special as sps
 
 from .elliptic_landen import (BAND_HI, BAND_LO, ascend_chain, climb, complete,
                               descend_chain)
-from .errors import ElasticaError
+from ..errors import ElasticaError
 
 __all__ = ["jacobi", "amplitude", "ellip_e", "quarter_period", "ellip_f",
            "complete_e"]

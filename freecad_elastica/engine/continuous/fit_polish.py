@@ -29,9 +29,9 @@ import numpy as np
 
 from .elastica import Elastica
 from .elliptic import evaluate
-from .errors import ElasticaError
+from ..errors import ElasticaError
 from .fit_chart import ChartedProblem
-from .slsqp import SLSQPOutcome, minimize
+from ..slsqp import SLSQPOutcome, minimize
 
 
 def _wrap(x):

@@ -38,7 +38,7 @@ import numpy as np
 
 from .elastica import Elastica
 from .elliptic import evaluate
-from .errors import ElasticaError
+from ..errors import ElasticaError
 
 
 def curvature_data(q, jacobian=True):

@@ -28,18 +28,18 @@ import math
 import numpy as np
 
 from .elastica import Elastica
-from .errors import ElasticaError
+from ..errors import ElasticaError
 from .constrained_arcs import arc_with_start_tangent, arc_with_tangents, best_arc_through_ends
 from .fit_polish import polish
 from .fit_projection import foot_parameters, recut
 from .fit_reduced import ReducedProblem, wrap_angle
 from .fit_starts import shape_scan
 from .initializer import initial_guess
-from .inputs import clean_points
-from .objective import r4
-from .results import FitResult
-from .sampled_geometry import estimate_geometry
-from .slsqp import minimize
+from ..inputs import clean_points
+from ..objective import r4
+from ..results import FitResult
+from ..sampled_geometry import estimate_geometry
+from ..slsqp import minimize
 
 K_MAX = 30.0
 ELL_MAX = 400.0

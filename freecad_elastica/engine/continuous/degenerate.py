@@ -31,9 +31,9 @@ import numpy as np
 
 from .elastica import Elastica
 from .circular_arc import CircularArc
-from .errors import ElasticaError
-from .inputs import clean_points
-from .objective import Sample
+from ..errors import ElasticaError
+from ..inputs import clean_points
+from ..objective import Sample
 
 #: relative distance (of L) below which a sample counts as exactly straight / circular
 EXACT_RTOL = 1e-9
