@@ -6,6 +6,7 @@ Public names (kept stable; other parts of the product and outside checks use the
 * discrete (Graiff Zurita & Kajiwara): ``DiscreteElastica``, ``fit_discrete``
 * piecewise (Brander et al. §5): ``fit_piecewise``
 * design between end conditions (Bruckstein, Holt & Netravali 2001): ``design``
+* many curves at once, serially or on any executor: ``fit_many``
 * ``ElasticaError`` for every bad input.
 """
 
@@ -17,3 +18,4 @@ from .design import DesignResult, design  # noqa: F401
 from .discrete import DiscreteElastica, fit_discrete  # noqa: F401
 from .continuous.fit import fit  # noqa: F401
 from .piecewise import PiecewiseResult, fit_piecewise  # noqa: F401
+from .batch import fit_many  # noqa: F401
