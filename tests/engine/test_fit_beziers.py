@@ -45,37 +45,39 @@ def as_good(f_fit, f_search, length):
     return f_fit <= f_search * (1 + 1e-6) + 1e-20 * length ** 3
 
 
-#: how many of the best grid solutions get the refinement and polish
+#: how many of the best grid solutions get the geometric stage
 N_FINISHED = 5
 
 
 def exhaustive_objective(pts, mode):
     """Smallest objective over a multi-start of the local solver from every grid shape.
 
-    Every one of the 81 grid starts gets a full local SLSQP solve (400
+    Every one of the 81 grid starts gets a full local solve (400
     evaluations) of the reduced problem; the best ``N_FINISHED`` of them then
-    get the same refinement and polish as the default fit
-    (``continuous_fit.finish_start``), and each is scored by the same
+    get the same geometric stage as the default fit
+    (``continuous.fit.finish_start``), and each is scored by the same
     measure as fit's result (``_choose``: F with every sample paired with
     its foot point, the §4 arc-length weights, in the input's units), so the
     two objectives — and R4 = sqrt(2F/L³) — are the same definition.
     """
     import importlib
     cf = importlib.import_module("freecad_elastica.engine.continuous.fit")
-    problem = cf._Problem(pts, mode, None)
+    problem, _ = cf.make_problem(pts, mode)
+    red = problem.reduced()
     solved = []
     for q in _grid_shapes():
-        out, red = cf._local(problem, q, problem.tau0, 400)
-        if np.isfinite(out.f) and red.elastica(out.x) is not None:
+        out, _ = cf.reduced_solve(problem, q, max_eval=400, red=red)
+        if np.isfinite(out.f) and red.elastica(out.x) is not None and out.violation <= 1e-8:
             solved.append((out.f, out.x))
     solved.sort(key=lambda item: item[0])
     best = np.inf
     for _, q in solved[:N_FINISHED]:
-        finished = cf.finish_start(problem, q, 400)
+        finished = cf.finish_start(problem, red, q, 400)
         if finished is None:
             continue
-        out, _, _, curve = finished
-        scored = cf._choose(problem, pts, [(problem.to_user(curve), out, 0)], {}, None, mode)
+        out, fp, curve, _ = finished
+        scored = cf._choose(problem, pts, [(problem.to_user(curve), out, 0, fp.tau)], {}, None,
+                            mode)
         best = min(best, scored.objective)
     return best
 

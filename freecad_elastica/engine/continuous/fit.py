@@ -1,314 +1,56 @@
 """``fit``: the elastica closest to a sampled planar curve (Brander et al. §4).
 
-Pipeline (each step documented in its module):
-
-1. :func:`~.inputs.clean_points` rejects bad input; the sample is moved and
-   scaled to unit length (the fit is similarity invariant; this keeps the
-   numbers O(1)).
-2. :func:`~.sampled_geometry.estimate_geometry` gives arc length, end
-   tangents and the total turning.
-3. Starts: the affine initializer (§3–4, :func:`~.initializer.initial_guess`)
-   with its alternative branches, plus a scan of the shape space
-   (:mod:`.fit_starts`) — the problem is non-convex (Fig. 1).
-4. Each start is solved by NLopt SLSQP on the reduced problem in
-   (k, s0, ℓ) (:mod:`.fit_reduced`: S, φ, x0, y0 eliminated by variable
-   projection; analytic gradient; end conditions as linear eliminations or
-   equality constraints).
-5. The best starts are refined with parameter correction
-   (:mod:`.fit_projection`): the objective becomes the orthogonal distance,
-   minimized over all seven parameters (:mod:`.fit_polish`), then once more
-   in the intrinsic chart of :mod:`.fit_chart` (curvature data and midpoint
-   frame), where the flat valleys of nearly straight input are straight.
-6. The exact line and circular arc (λ = 0) compete as well; the smallest
-   objective that meets the asked constraints wins.
+Pipeline: the sample is checked (:func:`~..inputs.clean_points`) and
+normalized to unit chord length around its centroid (the fit is similarity
+invariant); the affine initializer (§3–4, :func:`~.initializer.initial_guess`)
+gives its candidate starts and the arc-length, tangent and turning estimates;
+a scan of shape space against a table built once per process
+(:mod:`.fit_starts`) adds starts for other basins (the problem is
+non-convex, Fig. 1).  Every start is ranked by one evaluation of the
+reduced objective, and only the best ``N_SOLVE`` are solved by
+Levenberg–Marquardt on the variable-projection problem in (k, s0, ℓ); the
+best of those (within ``GEOMETRIC_RATIO``) go on to the geometric stage —
+Levenberg–Marquardt on all seven parameters with every sample paired with
+its foot point, end conditions as constraints — and NLopt SLSQP, started
+from that answer, produces the reported fit (:mod:`.fit_stages`).  The exact
+line and circular arc compete too; the smallest foot-point objective that
+meets the asked end conditions wins.  A warm refit (``start=``) runs the
+geometric stage from ``start`` alone and falls back to the cold pipeline
+only when that local solve fails.
 """
 
-import math
+import operator
 
 import numpy as np
 
-from .elastica import Elastica
-from ..errors import ElasticaError
 from .constrained_arcs import arc_with_start_tangent, arc_with_tangents, best_arc_through_ends
-from .fit_polish import polish
-from .fit_projection import foot_parameters, recut
-from .fit_reduced import ReducedProblem, wrap_angle
+from .elastica import Elastica
+from .fit_foot import feet
+from .fit_projection import foot_parameters
+from .fit_reduced import wrap_angle
+from .fit_stages import K_MAX, NormalizedProblem, geometric_solve, reduced_solve, to_geometric  # noqa: F401
 from .fit_starts import shape_scan
 from .initializer import initial_guess
+from ..errors import ElasticaError
 from ..inputs import clean_points
 from ..objective import r4
 from ..results import FitResult
-from ..sampled_geometry import estimate_geometry
-from ..slsqp import minimize
 
-K_MAX = 30.0
-ELL_MAX = 400.0
-#: evaluations per local SLSQP solve unless ``max_iter`` says otherwise
-DEFAULT_MAX_EVAL = 400
-#: largest change of log k, s0 or log|ℓ| in one screening solve
-SCREEN_STEP = 2.0
-#: shapes taken from the shape-space scan, and how many of them (best F) are screened
-N_SCAN = 30
-N_SCAN_PROFILE = 6
-N_SCAN_KEPT = 6
-#: evaluations of each start's screening solve (the best few are then refined)
-SCREEN_EVAL = 40
-#: how many of the best screened solutions get the parameter-correction refinement
-N_REFINE = 3
-#: outer parameter-correction rounds at most
-N_PROJECTION = 2
-#: a screened start is refined only if its objective is within this factor of the best's
-REFINE_RATIO = 2.0
-#: evaluations of each parameter-correction round after the first (warm starts)
-ROUND_EVAL = 150
+#: scanned shapes taken into the ranking (best turning profiles first)
+N_SCAN = 12
+#: starts solved by the reduced stage (best by one evaluation of the objective)
+N_SOLVE = 10
+#: reduced solutions within this factor of the best go on to the geometric stage (at most 2)
+GEOMETRIC_RATIO = 1.3
+N_GEOMETRIC = 2
+#: the largest evaluation budget ``max_iter`` may ask for
+MAX_EVAL_LIMIT = 100000
 
 
 def _mode(fix_endpoints, fix_tangents):
     if fix_endpoints and fix_tangents:
         return "ends+tangents"
     return "ends" if fix_endpoints else ("tangents" if fix_tangents else "free")
-
-
-class _Problem:
-    """The normalized sample and what every local solve needs."""
-
-    def __init__(self, pts, mode, tangents):
-        self.centre = pts.mean(axis=0)
-        chord = float(np.hypot(*np.diff(pts, axis=0).T).sum())
-        self.scale = chord
-        self.P = (pts - self.centre) / chord
-        self.geom = estimate_geometry(self.P)
-        self.weights = self.geom.weights
-        self.tau0 = self.geom.s / self.geom.length
-        theta = self.geom.theta
-        self.theta_a, self.theta_b = float(theta[0]), float(theta[-1])
-        if tangents is not None:
-            ta, tb = (float(v) for v in tangents)
-            # keep the measured number of whole turns, take the given directions
-            self.theta_a = ta
-            self.theta_b = tb + 2 * np.pi * np.round((self.theta_b - tb - (self.theta_a - ta))
-                                                     / (2 * np.pi))
-        self.turning = self.theta_b - self.theta_a
-        self.mode = mode
-        self.evaluations = 0
-
-    def reduced(self, tau):
-        return ReducedProblem(self.P, self.weights, tau, self.mode,
-                              theta_a=self.theta_a, turning=self.turning)
-
-    def to_user(self, el):
-        """An Elastica of the normalized frame mapped back to the input's frame."""
-        p = el.to_dict()
-        p["S"] = p["S"] * self.scale
-        p["x0"] = p["x0"] * self.scale + self.centre[0]
-        p["y0"] = p["y0"] * self.scale + self.centre[1]
-        return type(el).from_dict(p)
-
-    def to_normalized(self, el):
-        p = el.to_dict()
-        p["S"] = p["S"] / self.scale
-        p["x0"] = (p["x0"] - self.centre[0]) / self.scale
-        p["y0"] = (p["y0"] - self.centre[1]) / self.scale
-        return type(el).from_dict(p)
-
-
-def _preconditioner(red, q):
-    """M with Mᵀ H M ≈ I for the Gauss–Newton Hessian H at q (symmetric inverse root).
-
-    SLSQP's quasi-Newton model starts from the identity; in y with
-    q = q0 + M·y the reduced problem is close to that, so SLSQP needs a few
-    dozen evaluations instead of hundreds in the long curved valleys of the
-    elastica family (and its steps are well scaled in k, s0 and ℓ alike).
-    """
-    H = red.gauss_newton_hessian(q)
-    if not np.all(np.isfinite(H)):
-        return np.eye(len(q))
-    vals, vecs = np.linalg.eigh(0.5 * (H + H.T))
-    top = max(float(vals.max()), 1e-300)
-    vals = np.maximum(vals, 1e-10 * top)
-    return (vecs / np.sqrt(vals)) @ vecs.T
-
-
-def _restore(red, q, M, iterations=40):
-    """Move q onto the constraint set by Gauss–Newton steps of least norm (in the M metric).
-
-    SLSQP from an infeasible start was seen to stall on the constraints
-    (ends + tangents leave a one-dimensional feasible set in (k, s0, ℓ));
-    starting it on the set avoids that.
-    """
-    for _ in range(iterations):
-        c, J = red.eq(q)
-        if not (np.all(np.isfinite(c)) and np.all(np.isfinite(J))):
-            break
-        if np.max(np.abs(c)) < 1e-14:
-            break
-        Jm = J @ M
-        with np.errstate(all="ignore"):
-            dy = -Jm.T @ np.linalg.lstsq(Jm @ Jm.T, c, rcond=None)[0]
-        norm = np.linalg.norm(dy)
-        if not np.isfinite(norm):
-            break
-        if norm > 0.5:  # trust region in the preconditioned metric
-            dy *= 0.5 / norm
-        q = q + M @ dy
-    return q
-
-
-class _LogChart:
-    """Coordinates z = (log k, s0, log|ℓ|) for the shape parameters (sign of ℓ kept).
-
-    The elastica family bends towards the circle along k·ℓ ≈ const
-    (k → ∞, ℓ → 0) and towards the line along k → 0; in logarithms those
-    valleys are nearly straight, which is what SLSQP's quasi-Newton model
-    can follow.  Starts with k ≤ 1e-6 (lines) keep the linear chart.
-    """
-
-    def __init__(self, q):
-        self.sign = 1.0 if q[2] >= 0 else -1.0
-        self.log_k = q[0] > 1e-6
-
-    def to_z(self, q):
-        k = math.log(q[0]) if self.log_k else q[0]
-        return np.array([k, q[1], math.log(abs(q[2]))])
-
-    def to_q(self, z):
-        # clipped exponents: SLSQP's trial steps may be wild; the objective stays finite
-        k = math.exp(min(z[0], 8.0)) if self.log_k else z[0]
-        return np.array([k, z[1], self.sign * math.exp(min(max(z[2], -40.0), 8.0))])
-
-    def dq_dz(self, q):
-        return np.array([q[0] if self.log_k else 1.0, 1.0, q[2]])
-
-
-def _local(problem, q, tau, max_eval, max_step=None):
-    """One SLSQP solve of the reduced problem from q with fixed parameters tau.
-
-    Solved in the log chart (:class:`_LogChart`), preconditioned by the
-    Gauss–Newton Hessian there.  No bounds are needed: k stays positive in
-    the chart (a linear-chart start may pass through 0, see
-    :func:`.fit_reduced.signed_zeta_partials`) and ℓ keeps its sign.
-    """
-    red = problem.reduced(tau)
-    chart = _LogChart(q)
-    q = np.asarray(q, dtype=float)
-    z_fun = _ChartProblem(red, chart)
-    z0 = chart.to_z(q)
-    M = _preconditioner(z_fun, z0)
-    if red.n_eq:
-        z0 = _restore(z_fun, z0, M)
-        M = _preconditioner(z_fun, z0)
-
-    def fun(y):
-        f, g = z_fun.fun(z0 + M @ y)
-        return f, M.T @ g
-
-    def eq(y):
-        c, J = z_fun.eq(z0 + M @ y)
-        return c, J @ M
-
-    # screening solves get a trust box: log k, s0 and log|ℓ| change by at most
-    # max_step (short SLSQP runs otherwise fly off to k → ∞ or ℓ → 0 from starts
-    # that lie in a good basin); refinement runs are free
-    box = np.inf if max_step is None else max_step / max(float(np.abs(M).sum(axis=1).max()), 1e-300)
-    out = minimize(fun, np.zeros(3), eq=eq if red.n_eq else None, n_eq=red.n_eq,
-                   lower=np.full(3, -box) if max_step else None,
-                   upper=np.full(3, box) if max_step else None,
-                   max_eval=max_eval, eq_tol=1e-12, feas_tol=1e-9, xtol_rel=0.0,
-                   ftol_rel=1e-14, ftol_abs=1e-30)
-    out.x = chart.to_q(z0 + M @ out.x)
-    problem.evaluations += red.evaluations
-    return out, red
-
-
-class _ChartProblem:
-    """The reduced problem seen in chart coordinates z (chain rule through dq/dz)."""
-
-    def __init__(self, red, chart):
-        self.red, self.chart = red, chart
-
-    def fun(self, z):
-        q = self.chart.to_q(z)
-        f, g = self.red.fun(q)
-        return f, g * self.chart.dq_dz(q)
-
-    def eq(self, z):
-        q = self.chart.to_q(z)
-        c, J = self.red.eq(q)
-        return c, J * self.chart.dq_dz(q)[None, :]
-
-    def gauss_newton_hessian(self, z):
-        q = self.chart.to_q(z)
-        d = self.chart.dq_dz(q)
-        return self.red.gauss_newton_hessian(q) * np.outer(d, d)
-
-
-def _refine(problem, q, max_eval, give_up_above=np.inf):
-    """Parameter-correction rounds from a first-stage solution q (see fit_projection).
-
-    A chain is abandoned (None) when its first round ends worse than
-    ``give_up_above`` or drifts to |k| > K_MAX: that is the long valley
-    towards the circle (k → ∞, ℓ → 0), which the exact arc candidate covers.
-    """
-    tau = problem.tau0.copy()
-    hold_ends = problem.mode.startswith("ends")
-    history = []
-    iterations = 0
-    out = red = None
-    for round_ in range(N_PROJECTION):
-        out, red = _local(problem, q, tau, max_eval if round_ == 0 else min(ROUND_EVAL, max_eval))
-        iterations += out.iterations
-        q = out.x
-        if abs(q[0]) > K_MAX or (round_ == 0 and out.f > give_up_above):
-            return None
-        curve = red.elastica(q)
-        if curve is None:
-            break
-        history.append(out.f)
-        new_tau = foot_parameters(curve, problem.P, tau)
-        if hold_ends:
-            new_tau[0], new_tau[-1] = 0.0, 1.0
-            new_tau[1:-1] = np.clip(new_tau[1:-1], 0.0, 1.0)
-        else:
-            q, new_tau = recut(q, new_tau)
-        change = float(np.max(np.abs(new_tau - tau)))
-        tau = new_tau
-        if change < 1e-13 or (len(history) > 1 and history[-2] - history[-1] <= 1e-15 * max(history[-2], 1e-300)):
-            break
-    out, red = _local(problem, q, tau, max_eval)
-    iterations += out.iterations
-    if abs(out.x[0]) > K_MAX:
-        return None
-    return out, red, tau, iterations
-
-
-def finish_start(problem, q, max_eval=DEFAULT_MAX_EVAL, give_up_above=np.inf):
-    """Refinement and polish of one screened shape q: (outcome, FootProblem, iterations, curve).
-
-    None when the chain is abandoned (see :func:`_refine`).  The polish runs
-    twice: in the seven parameters, then in the intrinsic chart of
-    :mod:`.fit_chart`, whose result is kept when it is lower and converged —
-    the first alone stops up to 30% (in F) above the bottom of the flat
-    valleys of nearly straight input.  Shared with the exhaustive multi-start check
-    (tests, bench/global_check.py), so both measure the same local solver.
-    """
-    refined = _refine(problem, q, max_eval, give_up_above)
-    if refined is None:
-        return None
-    out, red, tau, iters = refined
-    curve = red.elastica(out.x)
-    if curve is None:
-        return None
-    common = dict(theta_a=problem.theta_a, theta_b=problem.theta_b, max_eval=max_eval)
-    out, fp, curve = polish(curve, problem.P, problem.weights, tau, problem.mode, **common)
-    problem.evaluations += fp.evaluations
-    iters += out.iterations
-    out2, fp2, curve2 = polish(curve, problem.P, problem.weights, fp.tau, problem.mode,
-                               intrinsic=True, **common)
-    problem.evaluations += fp2.evaluations
-    iters += out2.iterations
-    if out2.converged and out2.f < out.f:
-        out, fp, curve = out2, fp2, curve2
-    return out, fp, iters, curve
 
 
 def _distinct(qs):
@@ -321,54 +63,107 @@ def _distinct(qs):
     return kept
 
 
-def _start_shapes(problem, pts, start):
-    """Shape parameters q = (k, s0, ℓ) to start from, and the exact degenerate curves."""
-    degenerate = []
-    qs = []
-    residuals = {}
-    init_curve = None
-    if start is not None:
-        if not isinstance(start, Elastica):
-            raise ElasticaError("start must be an Elastica")
-        qs.append(np.array([start.k, start.s0, start.ell]))
-        init_curve = start
-    guess = initial_guess(pts)
-    residuals = dict(guess.residuals)
-    if init_curve is None:
-        init_curve = guess.elastica
+def _guess_starts(guess):
+    """Shape parameters of the initializer's candidates, and its exact line/arc candidates."""
+    qs, degenerate = [], []
     for cand in [guess.elastica] + list(getattr(guess, "candidates", [])):
-        if cand.kind == "arc":
+        if cand.kind in ("arc", "line"):
             degenerate.append(cand)
-        else:
-            if cand.kind == "line":
-                degenerate.append(cand)
-            if start is None and np.isfinite(cand.k):
-                qs.append(np.array([cand.k, cand.s0, cand.ell]))
-    if start is None:
-        scanned = shape_scan(problem.tau0, problem.geom.theta - problem.geom.theta[0],
-                             keep=N_SCAN)
-        # the best few by turning profile, and the best few of a wider scan by F
-        qs.extend(scanned[:N_SCAN_PROFILE])
-        qs.extend(_best_by_objective(problem, scanned[N_SCAN_PROFILE:], N_SCAN_KEPT))
-    return qs, degenerate, residuals, init_curve
+        if cand.kind != "arc" and np.isfinite(cand.k):
+            qs.append(np.array([cand.k, cand.s0, cand.ell]))
+    return qs, degenerate
 
 
-def _best_by_objective(problem, qs, keep):
-    """The ``keep`` shapes with the smallest reduced objective at the start itself.
+def ranked_starts(problem, guess, keep=N_SOLVE):
+    """The ``keep`` best distinct starts q = (k, s0, ℓ) by one evaluation of the reduced F each.
 
-    The turning-profile scan is blind to position; one evaluation of F per
-    shape is cheap and ranks the scanned starts far better (nearly straight
-    input, whose turning profile is tiny, needs it most).
+    Candidates: the initializer's, and the ``N_SCAN`` best turning profiles
+    of the shape-space table.  Ranked on the reduced problem of the same
+    mode (held ends fix (a, b); tangent conditions are not enforced in a
+    ranking evaluation, only the ends).
     """
-    red = problem.reduced(problem.tau0)
+    qs, _ = _guess_starts(guess)
+    qs.extend(shape_scan(problem.tau0, problem.geom.theta - problem.geom.theta[0], keep=N_SCAN))
+    red = problem.reduced()
     scored = []
-    for q in qs:
+    for q in _distinct(qs):
         f = red.fun(q)[0]
         if np.isfinite(f):
             scored.append((f, q))
     problem.evaluations += red.evaluations
-    scored.sort(key=lambda item: item[0])
-    return [q for _, q in scored[:keep]]
+    scored.sort(key=operator.itemgetter(0))
+    return [q for _, q in scored[:keep]], red
+
+
+def _cold(problem, guess, max_eval):
+    """Reduced solves from the ranked starts, the geometric stage on the best few."""
+    starts, _ = ranked_starts(problem, guess, N_SOLVE)
+    red = problem.reduced()
+    solved = []
+    best_f = np.inf
+    for q in starts:
+        out, _ = reduced_solve(problem, q, max_eval=max_eval, best_f=best_f, red=red)
+        if not np.isfinite(out.f) or abs(out.x[0]) > K_MAX or red.elastica(out.x) is None:
+            continue
+        if red.n_eq and out.violation > 1e-8:
+            continue
+        solved.append((out.f, out.x))
+        best_f = min(best_f, out.f)
+    solved.sort(key=operator.itemgetter(0))
+    finished = []
+    for f, q in solved[:N_GEOMETRIC]:
+        if f > GEOMETRIC_RATIO * solved[0][0]:
+            break
+        done = finish_start(problem, red, q, max_eval)
+        if done is not None:
+            finished.append(done)
+    return finished
+
+
+def finish_start(problem, red, q, max_eval):
+    """The geometric stage from a reduced solution q: (outcome, FootProblem, curve, LM outcome).
+
+    Shared with the exhaustive multi-start check (tests, bench/global_check.py),
+    so that both measure the same local solver.
+    """
+    red.fun(q)                           # (a, b) at q for the full Elastica
+    start = to_geometric(problem, red, q)
+    if start is None:
+        return None
+    return geometric_solve(problem, *start, max_eval=max_eval)
+
+
+def make_problem(pts, mode, tangents=None):
+    """The initializer's guess and the normalized problem built on its geometry."""
+    guess = initial_guess(pts)
+    return NormalizedProblem(pts, mode, tangents, geometry=guess.geometry), guess
+
+
+def _warm(problem, start, max_eval):
+    """The geometric stage from the given Elastica alone (None when it cannot start)."""
+    el = problem.to_normalized(start)
+    fp = problem.foot(problem.tau0)
+    p = el.params
+    if not problem.mode.startswith("ends"):
+        t_ends = feet(el, problem.P[[0, -1]], np.array([0.0, 1.0]))
+        t0, t1 = float(t_ends[0]), float(t_ends[1])
+        if not (np.isfinite(t0) and np.isfinite(t1) and t1 != t0):
+            return None
+        # re-cut so that the end samples' foot points are t = 0 and 1 (fit_projection.recut)
+        p = np.array([el.k, el.s0 + el.ell * t0, el.ell * (t1 - t0), el.S, el.phi, el.x0, el.y0])
+    return geometric_solve(problem, fp, p, max_eval=max_eval)
+
+
+def _check_max_iter(max_iter):
+    if max_iter is None:
+        return None
+    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer, float)):
+        raise ElasticaError("max_iter must be a positive whole number or None, got %r"
+                            % (max_iter,))
+    if not (np.isfinite(max_iter) and max_iter == int(max_iter) and 1 <= max_iter <= MAX_EVAL_LIMIT):
+        raise ElasticaError("max_iter must be a whole number from 1 to %d (or None), got %r"
+                            % (MAX_EVAL_LIMIT, max_iter))
+    return int(max_iter)
 
 
 def fit(points, *, fix_endpoints=False, fix_tangents=False, start=None, max_iter=None,
@@ -379,48 +174,54 @@ def fit(points, *, fix_endpoints=False, fix_tangents=False, start=None, max_iter
     elastica passes through the first and last point.  ``fix_tangents``:
     its end tangent directions equal the input's (estimated from the
     sample, or ``tangents=(angle_start, angle_end)`` in radians).
-    ``start``: an :class:`Elastica` to start from instead of the
-    initializer and the scan.  ``max_iter``: evaluation limit per local
-    SLSQP solve.  Returns a :class:`~.results.FitResult`; ``R4`` and the
-    distances are measured with each sample paired to its foot point on the
-    fitted curve; ``constraint_violation`` is the largest of the asked end
-    residuals, endpoint distances divided by the curve length and tangent
-    angle errors in radians.
+    ``start``: an :class:`Elastica` to continue from (a warm refit: a local
+    solve from it, the cold pipeline only if that fails).  ``max_iter``:
+    evaluation limit per local solve.  Returns a :class:`~.results.FitResult`;
+    ``R4`` and the distances are measured with each sample paired to its
+    foot point on the fitted curve; ``constraint_violation`` is the largest
+    of the asked end residuals, endpoint distances divided by the curve
+    length and tangent angle errors in radians.
     """
     pts = clean_points(points)
     mode = _mode(fix_endpoints, fix_tangents)
-    max_eval = int(max_iter) if max_iter else DEFAULT_MAX_EVAL
-    problem = _Problem(pts, mode, tangents)
-    qs, degenerate, residuals, init_curve = _start_shapes(problem, pts, start)
+    max_eval = _check_max_iter(max_iter)
+    if start is not None and not isinstance(start, Elastica):
+        raise ElasticaError("start must be an Elastica")
+    tangents = _check_tangents(tangents)
+    problem, guess = make_problem(pts, mode, tangents)
+    _, degenerate = _guess_starts(guess)
     if tangents is None:
         _exact_tangents_of_degenerate(problem, pts, degenerate)
-
-    first = []
-    for q in _distinct(qs):
-        out, red = _local(problem, q, problem.tau0, min(SCREEN_EVAL, max_eval), SCREEN_STEP)
-        if np.isfinite(out.f) and red.elastica(out.x) is not None:
-            first.append((out.f, out.x))
-    first.sort(key=lambda item: item[0])
-    best = None
-    f_first = first[0][0] if first else np.inf
-    chosen = _distinct([q for f, q in first if f <= REFINE_RATIO * f_first])[:N_REFINE]
-    for q in chosen:
-        finished = finish_start(problem, q, max_eval,
-                                give_up_above=1.5 * best[0].f if best is not None else np.inf)
-        if finished is None:
-            continue
-        out, fp, iters, curve = finished
-        if best is None or out.f < best[0].f:
-            best = (out, fp, fp.tau, iters, curve)
+    finished = []
+    init_curve = guess.elastica
+    if start is not None and start.kind != "arc":
+        init_curve = start
+        warm = _warm(problem, start, max_eval or 40)
+        if warm is not None and warm[0].converged:
+            finished.append(warm)
+    if not finished:
+        finished = _cold(problem, guess, max_eval or 40)
     candidates = []
-    if best is not None:
-        out, red, tau, iters, curve = best
-        candidates.append((problem.to_user(curve), out, iters))
+    for out, fp, curve, _ in finished:
+        candidates.append((problem.to_user(curve), out, out.iterations, fp.tau))
     for curve in degenerate + _constrained_degenerate(problem, pts, mode):
-        candidates.append((curve, None, 0))
+        candidates.append((curve, None, 0, None))
     if not candidates:
         raise ElasticaError("no elastica could be fitted to these points")
-    return _choose(problem, pts, candidates, residuals, init_curve, mode)
+    return _choose(problem, pts, candidates, dict(guess.residuals), init_curve, mode)
+
+
+def _check_tangents(tangents):
+    if tangents is None:
+        return None
+    try:
+        ta, tb = (float(v) for v in tangents)
+    except (TypeError, ValueError):
+        raise ElasticaError("tangents must be two angles in radians (start, end), got %r"
+                            % (tangents,)) from None
+    if not (np.isfinite(ta) and np.isfinite(tb)):
+        raise ElasticaError("tangents must be finite angles in radians, got %r" % (tangents,))
+    return ta, tb
 
 
 def _exact_tangents_of_degenerate(problem, pts, degenerate):
@@ -476,8 +277,9 @@ def _choose(problem, pts, candidates, residuals, init_curve, mode):
     """Score every candidate by the orthogonal objective; build the FitResult."""
     w = problem.weights * problem.scale
     scored = []
-    for curve, out, iters in candidates:
-        tau = foot_parameters(curve, pts, problem.tau0, iterations=30)
+    for curve, out, iters, tau in candidates:
+        tau = foot_parameters(curve, pts, problem.tau0 if tau is None else tau,
+                              iterations=30)
         if mode.startswith("ends"):
             tau[0], tau[-1] = 0.0, 1.0
         d = curve.points(tau) - pts

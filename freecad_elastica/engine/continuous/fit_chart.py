@@ -148,7 +148,7 @@ class IntrinsicChart:
 
 
 class ChartedProblem:
-    """A :class:`.fit_polish.FootProblem` seen in intrinsic coordinates v."""
+    """A :class:`.fit_foot.FootProblem` seen in intrinsic coordinates v."""
 
     def __init__(self, prob, p):
         self.prob = prob
@@ -193,6 +193,17 @@ class ChartedProblem:
             return np.full(n, 1e3), np.zeros((n, 7))
         c, J = self.prob.eq(p)
         return c, J @ T
+
+    def model(self, v):
+        """(r, J, c, C) of the wrapped problem's ``model`` with Jacobians in v, or None."""
+        p, T = self._at(v)
+        if p is None or T is None or not np.all(np.isfinite(T)):
+            return None
+        out = self.prob.model(p)
+        if out is None:
+            return None
+        r, J, c, C = out
+        return r, J @ T, c, (C @ T if C is not None else None)
 
     def gauss_newton_hessian(self, v):
         p, T = self._at(v)

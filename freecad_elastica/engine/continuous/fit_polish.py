@@ -1,153 +1,50 @@
-"""Final stage of the fit: all seven parameters, each sample paired with its foot point.
+"""Fallback of the geometric stage: NLopt SLSQP restarted with the Gauss–Newton preconditioner.
 
-The reduced problem (:mod:`.fit_reduced`) pairs samples with curve points at
-fixed parameters τ_i, as §4 of Brander et al. does.  Alternating it with
-foot-point re-pairing converges only linearly (≈ 0.4 per round at 200
-samples), so the last stage minimizes the paired-with-foot-points
-objective directly:
-
-    F⊥(p) = ½ [ w_0 |γ(0) − x_0|² + Σ_interior w_i min_t |γ_p(t) − x_i|² + w_n |γ(1) − x_n|² ]
-
-over p = (k, s0, ℓ, S, φ, x0, y0), with NLopt SLSQP.  The end samples stay
-paired with t = 0 and t = 1 (this pins the segment's extent; with every
-sample free to slide, s0 and ℓ would not be determined).  By the envelope
-theorem (∂|γ(t) − x|²/∂t = 0 at the foot point) the gradient is §4's
-gradient formula evaluated at the foot points: ∂F⊥/∂p_j = Σ w_i (γ(τ_i) −
-x_i)·∂γ/∂p_j(τ_i), with the analytic Jacobian of :class:`.Elastica`.  SLSQP
-is preconditioned by the Gauss–Newton Hessian of the *normal* residuals
-n_i·(γ(τ_i) − x_i) (the foot points absorb the tangential part), so it
-converges in a few dozen evaluations from the reduced problem's answer.
-
-End conditions are equality constraints: γ(0) = x_0, γ(1) = x_n (four
-equations) and the tangent angles at t = 0 and t = 1 (two equations,
-radians, wrapped to (−π, π]).
+Levenberg–Marquardt (:mod:`.fit_stages`) ends most fits in a few
+evaluations; on a few hard shapes (long curved valleys towards the circle,
+the flat valleys of nearly straight input with held tangents) it spends its
+budget without converging.  Then this polish takes over from its point:
+SLSQP on F⊥ (:class:`.fit_foot.FootProblem`, foot points frozen per run so
+F⊥ is a function of p), restarted every ``RESTART_EVAL`` evaluations with
+M = (JᵀJ)^(−1/2) at the current point, so that its first step from the
+identity model is a Gauss–Newton step with SLSQP's line search.
 """
 
 import math
 
 import numpy as np
 
-from .elastica import Elastica
-from .elliptic import evaluate
-from ..errors import ElasticaError
 from .fit_chart import ChartedProblem
+from .fit_foot import FootProblem, frame, signed_curve
 from ..slsqp import SLSQPOutcome, minimize
 
-
-def _wrap(x):
-    return np.pi - np.mod(np.pi - x, 2.0 * np.pi)
-
-
-def frame(el, t):
-    """Points, velocity dγ/dt and curvature of an Elastica at t, from one evaluation."""
-    t = np.asarray(t, dtype=float)
-    s = el.s0 + el.ell * t
-    ev = evaluate(s, el.k)
-    c, sn = np.cos(el.phi), np.sin(el.phi)
-    zx, zy = 2.0 * ev.e - s, 2.0 * el.k * (1.0 - ev.cn)
-    vx, vy = 2.0 * ev.dn * ev.dn - 1.0, 2.0 * el.k * ev.sn * ev.dn
-    S, Sl = el.S, el.S * el.ell
-    pts = np.column_stack([S * (c * zx - sn * zy) + el.x0, S * (sn * zx + c * zy) + el.y0])
-    vel = np.column_stack([Sl * (c * vx - sn * vy), Sl * (sn * vx + c * vy)])
-    kappa = np.sign(el.ell) * 2.0 * el.k * ev.cn / S
-    return pts, vel, kappa
+#: evaluations of one SLSQP restart, and the most restarts
+RESTART_EVAL = 25
+MAX_RESTARTS = 16
 
 
-def feet(el, X, t, iterations=6):
-    """Foot-point parameters of the samples X (m, 2) on el, Newton from t."""
-    t = np.array(t, dtype=float)
-    L = el.length
-    cap = 0.5 / max(len(t), 1)
-    for _ in range(iterations):
-        g, v, kap = frame(el, t)
-        d = g - X
-        f1 = np.einsum("ij,ij->i", d, v)
-        # γ'' = κ·L·i·γ' (constant speed L): its dot with d
-        acc_dot = kap * L * (d[:, 1] * v[:, 0] - d[:, 0] * v[:, 1])
-        f2 = L * L + acc_dot
-        f2 = np.where(f2 > 0.1 * L * L, f2, L * L)
-        dt = np.clip(-f1 / f2, -cap, cap)
-        t += dt
-        if np.max(np.abs(dt)) < 1e-16:
-            break
-    return t
+class _Frozen:
+    """A FootProblem whose foot points restart from the same parameters at every evaluation."""
 
-
-class FootProblem:
-    """F⊥ and the end constraints for one normalized sample (see module doc)."""
-
-    def __init__(self, P, w, tau, mode, theta_a=0.0, theta_b=0.0):
-        self.P, self.w, self.mode = P, w, mode
-        self.tau0 = np.array(tau, dtype=float)
-        self.tau0[0], self.tau0[-1] = 0.0, 1.0
-        self.tau = self.tau0.copy()
-        self.theta_a, self.theta_b = theta_a, theta_b
-        self.evaluations = 0
-        self._key = None
-
-    def curve(self, p):
-        return Elastica(*p)
-
-    def _eval(self, p):
-        key = tuple(p)
-        if key == self._key:
-            return self._val
-        self.evaluations += 1
-        el = self.curve(p)
-        # feet always from the same start, so that F⊥ is a function of p alone
-        tau = self.tau0.copy()
-        tau[1:-1] = feet(el, self.P[1:-1], tau[1:-1], iterations=8)
-        self.tau = tau
-        if self.mode.startswith("ends"):  # the ends are constraints, not terms
-            w = self.w.copy()
-            w[0] = w[-1] = 0.0
-        else:
-            w = self.w
-        g, v, _ = frame(el, tau)
-        r = g - self.P
-        J = el.jacobian(tau)
-        F = 0.5 * float(np.dot(w, np.einsum("ij,ij->i", r, r)))
-        grad = np.einsum("i,ij,ijk->k", w, r, J)
-        self._key, self._val = key, (F, grad, el, r, J, v, w)
-        return self._val
+    def __init__(self, prob):
+        self.prob = prob
+        self.mode = prob.mode
+        self.n_eq_of = prob.n_eq_of
 
     def fun(self, p):
-        try:
-            F, grad = self._eval(p)[:2]
-        except ElasticaError:  # left the valid parameter set (S <= 0, k < 0)
-            return 1e300, np.zeros(7)
-        return F, grad
-
-    def gauss_newton_hessian(self, p):
-        """Σ w (n·J)ᵀ(n·J) for interior samples, full JᵀJ for the paired ends."""
-        _, _, el, r, J, v, w = self._eval(p)
-        n = np.column_stack([-v[:, 1], v[:, 0]]) / np.hypot(v[:, 0], v[:, 1])[:, None]
-        nJ = np.einsum("ij,ijk->ik", n, J)
-        H = np.einsum("i,ij,ik->jk", w[1:-1], nJ[1:-1], nJ[1:-1])
-        for i in (0, -1):
-            H += w[i] * J[i].T @ J[i]
-        return H
-
-    n_eq_of = {"free": 0, "ends": 4, "tangents": 2, "ends+tangents": 6}
+        return self.prob.fun(p)
 
     def eq(self, p):
-        try:
-            el = Elastica(*p)
-        except ElasticaError:  # outside the parameter set: report it as far off
-            n = self.n_eq_of[self.mode]
-            return np.full(n, 1e3), np.zeros((n, 7))
-        rows, jac = [], []
-        if self.mode.startswith("ends"):
-            ends = el.points(np.array([0.0, 1.0]))
-            Je = el.jacobian(np.array([0.0, 1.0]))
-            rows.extend((ends - self.P[[0, -1]]).ravel())
-            jac.extend(Je.reshape(4, 7))
-        if "tangents" in self.mode:
-            th = el.tangent_angle(np.array([0.0, 1.0]))
-            Jt = el.tangent_angle_jacobian(np.array([0.0, 1.0]))
-            rows.extend([_wrap(th[0] - self.theta_a), _wrap(th[1] - self.theta_b)])
-            jac.extend(Jt)
-        return np.array(rows), np.array(jac)
+        return self.prob.eq(p)
+
+    def gauss_newton_hessian(self, p):
+        out = self.prob.model(p)
+        if out is None:
+            return np.eye(7)
+        return out[1].T @ out[1]
+
+    def model(self, p):
+        return self.prob.model(p)
 
 
 def _decrement(prob, p, M, n_eq):
@@ -163,11 +60,6 @@ def _root_inverse(H):
     vals, vecs = np.linalg.eigh(0.5 * (H + H.T))
     vals = np.maximum(vals, 1e-12 * max(float(vals.max()), 1e-300))
     return (vecs / np.sqrt(vals)) @ vecs.T
-
-
-#: evaluations of one SLSQP restart, and the most restarts
-RESTART_EVAL = 25
-MAX_RESTARTS = 16
 
 
 def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400, intrinsic=False):
@@ -193,7 +85,9 @@ def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400, intri
     nearly straight valleys are short and straight, so the same stopping
     rules no longer end the run up to 30% above the valley's bottom.
     """
-    prob = FootProblem(P, w, tau, mode, theta_a, theta_b)
+    foot = FootProblem(P, w, tau, mode, theta_a, theta_b)
+    foot.frozen_feet = foot.tau.copy()
+    prob = _Frozen(foot)
     n_eq = prob.n_eq_of[mode]
     p_start = el.params.astype(float)
     if intrinsic:
@@ -221,6 +115,10 @@ def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400, intri
         if budget <= 0:
             break
         x0 = x
+        feet_now = foot.feet_at(to_p(x0) if intrinsic else x0)
+        if feet_now is not None:
+            foot.frozen_feet = feet_now.copy()
+            foot._key = None
 
         def fun(y, x0=x0, M=M):
             f, g = obj.fun(x0 + M @ y)
@@ -246,16 +144,18 @@ def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400, intri
             status = "restarted SLSQP gains < 1e-6 of F"
             break
         # the sample is normalized to unit length: this is the movement in units of L
-        moved = float(np.max(np.hypot(*(frame(Elastica(*p), prob.tau)[0]
-                                        - frame(Elastica(*p0), prob.tau)[0]).T)))
+        moved = float(np.max(np.hypot(*(frame(signed_curve(p)[0], foot.frozen_feet)[0]
+                                        - frame(signed_curve(p0)[0], foot.frozen_feet)[0]).T)))
         rms = math.sqrt(2.0 * max(out.f, 0.0))  # rms residual distance (unit length, Σw = 1)
         if moved <= 1e-9 or (moved <= 0.05 * rms and improvement <= 1e-2 * out.f):
             status = "restarted SLSQP moves the curve < max(1e-9 L, 5% of the residual)"
             break
+    foot.frozen_feet = None
+    foot._key = None
     violation = float(np.max(np.abs(prob.eq(p)[0]))) if n_eq else 0.0
     result = SLSQPOutcome(x=p, f=f_prev, evaluations=evals, iterations=iters,
                           converged=status is not None,
                           message=status or failure,
                           constraint_violation=violation)
-    prob.fun(p)  # leave prob.tau at the final point's feet
-    return result, prob, Elastica(*p)
+    foot.fun(p)  # leave foot.tau at the final point's feet
+    return result, foot, signed_curve(p)[0]

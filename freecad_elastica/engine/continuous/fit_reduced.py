@@ -123,6 +123,7 @@ class ReducedProblem:
         # constants of the linear least squares in (a, b)
         self._inv_w_sum = 1.0 / self.w.sum()
         self._w_complex = self.w.astype(complex)   # numpy's complex dot wants both complex
+        self._sqrt_w = np.sqrt(self.w)
         self._mean_X = np.dot(self.w, self.X) * self._inv_w_sum
         self._w_Xc = self.w * (self.X - self._mean_X)
         self.mode = mode
@@ -187,6 +188,7 @@ class ReducedProblem:
         # a = Σ w conj(Zc) Xc / D (vdot conjugates its first argument)
         a = np.vdot(Zc, self._w_Xc) / D if D > 0 else 0.0
         b = self._mean_X - a * mean
+        out["basis"] = (Zc, D)
         # envelope theorem: (a, b) optimal, differentiate through Z only
         self._finish(out, a, b, a * out["dZ"])
 
@@ -211,6 +213,7 @@ class ReducedProblem:
         S = float((np.vdot(Zc, self._w_Xc) * U.conjugate()).real) / D if D > 0 else 0.0
         a = S * U
         b = self._mean_X - a * mean
+        out["basis"] = (U * Zc, D)
         # envelope theorem in (S, b): q enters through Z and through U = e^{iφ(q)}
         dr = a * out["dZ"] + (1j * a * Z)[:, None] * dphi[None, :]
         self._finish(out, a, b, dr)
@@ -236,6 +239,41 @@ class ReducedProblem:
             c_start = wrap_angle(np.angle(a) + out["theta"][0] + flip - self.theta_a)
             j_start = np.imag(out["da"] / a) + out["dtheta0"]
         return np.array([c_start, c_turn]), np.vstack([j_start, j_turn])
+
+    def residuals(self, q):
+        """Weighted real residuals √w·(γ(τ_i) − x_i) (real parts, then imaginary) and
+        their Kaufman Jacobian in q, or None at a degenerate q.
+
+        Kaufman's variable-projection Jacobian: the q-derivative of the
+        residual with the linear parameters held, projected off the span of
+        the linear model (its columns are what (a, b) cannot absorb).  For
+        ``free`` the span is {Zc, 1} over ℂ (a = S·e^{iφ} and b both
+        complex); for ``tangents`` {U·Zc} over ℝ (S real, φ fixed by q) and
+        {1} over ℂ; with held ends (a, b) are functions of q and the full
+        Jacobian is already exact.
+        """
+        out = self._evaluate(q)
+        F = out["F"]
+        if not np.isfinite(F) or "r" not in out:
+            return None
+        dr = out["dr"]
+        basis = out.get("basis")
+        if basis is not None and self.mode in ("free", "tangents"):
+            B, D = basis
+            if not D > 0:
+                return None
+            dr = dr - (self._w_complex @ dr) * self._inv_w_sum      # off the constants
+            coef = (B.conjugate() * self.w) @ dr / D
+            if self.mode == "tangents":
+                coef = coef.real
+            dr = dr - B[:, None] * coef[None, :]
+        sw = self._sqrt_w
+        r = out["r"]
+        res = np.concatenate([sw * r.real, sw * r.imag])
+        jac = np.vstack([sw[:, None] * dr.real, sw[:, None] * dr.imag])
+        if not (np.all(np.isfinite(res)) and np.all(np.isfinite(jac))):
+            return None
+        return res, jac
 
     def gauss_newton_hessian(self, q):
         """Re(drᴴ W dr): the Gauss–Newton model of ∇²F, used to precondition SLSQP."""

@@ -11,10 +11,13 @@ The tangent angle of γ(t) = a·ζ_k(s0 + ℓt) + b is arg(a) + θ_ζ(s0 + ℓt)
 on (k, s0, ℓ) alone — it is invariant under the similarity (a, b).  We
 compare it with the input's turning at a few fractions of arc length, on a
 grid of k (dense around k = 1), s0 (a period) and ℓ (both signs), and keep
-the best-matching, mutually distinct grid points.  The scan costs a few
-hundred thousand elliptic-function evaluations, independent of the number
-of input samples.
+the best-matching, mutually distinct grid points.  The table of turning
+profiles over the grid does not depend on the input: it is built once per
+process (a few hundred thousand elliptic-function evaluations, ~40 ms) and
+each call only compares against it.
 """
+
+import functools
 
 import numpy as np
 
@@ -34,16 +37,11 @@ def _period(k):
     return 12.0 if not np.isfinite(K) or K > 3.0 else 4.0 * K
 
 
-def shape_scan(tau, turning_profile, *, keep=6):
-    """Grid points (k, s0, ℓ) whose turning best matches ``turning_profile``.
-
-    ``turning_profile`` is θ_in(τ) − θ_in(0) at the parameters ``tau`` (arc
-    length fractions in [0, 1]).  Returns a list of q arrays, best first.
-    """
+@functools.lru_cache(maxsize=1)
+def _table():
+    """Turning profiles θ_ζ(s0 + ℓτ) − θ_ζ(s0) on the grid: (shapes, (n_k, n_s0·n_ell, N_TAU))."""
     tt = np.linspace(0.0, 1.0, N_TAU)
-    target = np.interp(tt, tau, turning_profile)
-    total = abs(target[-1]) + np.sqrt(np.mean(target ** 2))
-    found = []
+    shapes, turns = [], []
     for k in K_GRID:
         P = _period(k)
         s0 = np.linspace(0.0, P, N_S0, endpoint=False)
@@ -55,14 +53,39 @@ def shape_scan(tau, turning_profile, *, keep=6):
         basic = Elastica(k=k, s0=0.0, ell=1.0, S=1.0, phi=0.0, x0=0.0, y0=0.0)
         S = s0[:, None, None] + ell[None, :, None] * tt[None, None, :]
         theta = basic.tangent_angle(S.ravel()).reshape(S.shape)
-        turn = theta - theta[:, :, :1]
-        err = np.sqrt(np.mean((turn - target) ** 2, axis=2)) / max(total, 1e-3)
-        i, j = np.unravel_index(np.argsort(err, axis=None)[:3], err.shape)
-        for a, b in zip(i, j):
-            found.append((float(err[a, b]), np.array([k, s0[a], ell[b]])))
+        turns.append((theta - theta[:, :, :1]).reshape(-1, N_TAU))
+        grid = np.empty((len(s0), len(ell), 3))
+        grid[:, :, 0] = k
+        grid[:, :, 1] = s0[:, None]
+        grid[:, :, 2] = ell[None, :]
+        shapes.append(grid.reshape(-1, 3))
+    turns, shapes = np.array(turns), np.array(shapes)
+    turns.setflags(write=False)
+    shapes.setflags(write=False)
+    return shapes, turns
+
+
+def shape_scan(tau, turning_profile, *, keep=6):
+    """Grid points (k, s0, ℓ) whose turning best matches ``turning_profile``.
+
+    ``turning_profile`` is θ_in(τ) − θ_in(0) at the parameters ``tau`` (arc
+    length fractions in [0, 1]).  Returns a list of q arrays, best first:
+    the three best grid points of each k, then the mutually distinct best.
+    """
+    shapes, turns = _table()
+    tt = np.linspace(0.0, 1.0, N_TAU)
+    target = np.interp(tt, tau, turning_profile)
+    total = abs(target[-1]) + np.sqrt(np.mean(target ** 2))
+    diff = turns - target
+    err = np.sqrt(np.einsum("kij,kij->ki", diff, diff) / N_TAU) / max(total, 1e-3)
+    best3 = np.argsort(err, axis=1)[:, :3]
+    found = []
+    for ik in range(len(K_GRID)):
+        for j in best3[ik]:
+            found.append((float(err[ik, j]), shapes[ik, j].copy()))
     found.sort(key=lambda item: item[0])
     picked = []
-    for err, q in found:
+    for err_q, q in found:
         if all(not _same_shape(q, p) for p in picked):
             picked.append(q)
         if len(picked) >= keep:

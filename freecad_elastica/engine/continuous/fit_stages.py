@@ -1,0 +1,223 @@
+"""The two local solves of the fit, and the normalized problem they share.
+
+*Reduced stage*: Levenberg–Marquardt (:mod:`.levenberg_marquardt`) on the
+variable-projection problem in q = (k, s0, ℓ) of :mod:`.fit_reduced`
+(samples paired at estimated arc-length fractions, §4), with Kaufman's
+Jacobian, in the log chart z = (log k, s0, log|ℓ|) where the valleys towards
+the circle (k → ∞, ℓ → 0) and the line (k → 0) are nearly straight; the
+tangent conditions are equality constraints in q.  *Geometric stage*: the
+same solver on all seven parameters with every sample paired with its foot
+point (:mod:`.fit_foot`), the end conditions as equality constraints, then
+NLopt SLSQP from its answer (:func:`.fit_foot.slsqp_finish`), whose point is
+the reported fit.
+"""
+
+import math
+
+import numpy as np
+
+from ..errors import ElasticaError
+from .fit_chart import ChartedProblem
+from .fit_foot import FootProblem, HeldEndsFootProblem, feet, signed_curve, slsqp_finish
+from .fit_polish import polish
+from .fit_projection import recut
+from .fit_reduced import ReducedProblem
+from .levenberg_marquardt import solve
+from ..sampled_geometry import estimate_geometry
+
+#: a shape that drifts past this k is the circle's valley: the exact arc covers it
+K_MAX = 30.0
+#: evaluations of one reduced solve and of the geometric stage
+REDUCED_EVAL = 40
+FOOT_EVAL = 40
+#: evaluation budget of each fallback polish run
+POLISH_EVAL = 400
+#: the reduced stage stops when a step gains less than this fraction of F (the
+#: geometric stage that follows moves the optimum by more: §4's pairing is off by O(h²))
+REDUCED_FTOL = 1e-4
+#: a reduced solve is abandoned when, after this many iterations, F exceeds
+#: GIVE_UP_RATIO × the best F found so far
+GIVE_UP_AFTER = 3
+GIVE_UP_RATIO = 4.0
+#: absolute floor of F in the normalized frame (distances ~1e-15 of the length)
+F_ABS = 1e-30
+
+
+class NormalizedProblem:
+    """The sample moved and scaled to unit chord length, and what every local solve needs."""
+
+    def __init__(self, pts, mode, tangents, geometry=None):
+        self.centre = pts.mean(axis=0)
+        self.scale = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+        self.P = (pts - self.centre) / self.scale
+        self.geom = geometry if geometry is not None else estimate_geometry(self.P)
+        self.weights = self.geom.weights
+        self.tau0 = self.geom.s / self.geom.length
+        theta = self.geom.theta
+        self.theta_a, self.theta_b = float(theta[0]), float(theta[-1])
+        if tangents is not None:
+            ta, tb = tangents
+            # keep the measured number of whole turns, take the given directions
+            self.theta_a = ta
+            self.theta_b = tb + 2 * np.pi * np.round((self.theta_b - tb - (self.theta_a - ta))
+                                                     / (2 * np.pi))
+        self.turning = self.theta_b - self.theta_a
+        self.mode = mode
+        self.evaluations = 0
+
+    def reduced(self, tau=None):
+        return ReducedProblem(self.P, self.weights, self.tau0 if tau is None else tau,
+                              self.mode, theta_a=self.theta_a, turning=self.turning)
+
+    def foot(self, tau):
+        return FootProblem(self.P, self.weights, tau, self.mode, self.theta_a, self.theta_b)
+
+    def to_user(self, el):
+        """An Elastica of the normalized frame mapped back to the input's frame."""
+        p = el.to_dict()
+        p["S"] = p["S"] * self.scale
+        p["x0"] = p["x0"] * self.scale + self.centre[0]
+        p["y0"] = p["y0"] * self.scale + self.centre[1]
+        return type(el).from_dict(p)
+
+    def to_normalized(self, el):
+        p = el.to_dict()
+        p["S"] = p["S"] / self.scale
+        p["x0"] = (p["x0"] - self.centre[0]) / self.scale
+        p["y0"] = (p["y0"] - self.centre[1]) / self.scale
+        return type(el).from_dict(p)
+
+
+class LogChart:
+    """z = (log k, s0, log|ℓ|), the sign of ℓ kept; starts with k ≤ 1e-6 keep k linear."""
+
+    def __init__(self, q):
+        self.sign = 1.0 if q[2] >= 0 else -1.0
+        self.log_k = q[0] > 1e-6
+
+    def to_z(self, q):
+        k = math.log(q[0]) if self.log_k else q[0]
+        return np.array([k, q[1], math.log(abs(q[2]))])
+
+    def to_q(self, z):
+        # clipped exponents: a wild trial step stays finite (and is then rejected)
+        k = math.exp(min(z[0], 8.0)) if self.log_k else z[0]
+        return np.array([k, z[1], self.sign * math.exp(min(max(z[2], -40.0), 8.0))])
+
+    def dq_dz(self, q):
+        return np.array([q[0] if self.log_k else 1.0, 1.0, q[2]])
+
+
+def _charted(model, chart):
+    """``model`` in q seen in the chart's z (chain rule on both Jacobians)."""
+    def in_z(z):
+        q = chart.to_q(z)
+        out = model(q)
+        if out is None:
+            return None
+        r, J, c, C = out
+        d = chart.dq_dz(q)[None, :]
+        return r, J * d, c, (C * d if C is not None else None)
+    return in_z
+
+
+def reduced_solve(problem, q, *, max_eval=REDUCED_EVAL, best_f=np.inf, red=None):
+    """LM on the reduced problem from q (see module doc): (LMOutcome with .x = q, ReducedProblem)."""
+    red = red if red is not None else problem.reduced()
+    chart = LogChart(q)
+
+    def model(q):
+        res = red.residuals(q)
+        if res is None:
+            return None
+        c = C = None
+        if red.n_eq:
+            c, C = red.eq(q)
+            if not (np.all(np.isfinite(c)) and np.all(np.isfinite(C))):
+                return None
+        return res[0], res[1], c, C
+
+    before = red.evaluations
+    out = solve(_charted(model, chart), chart.to_z(np.asarray(q, dtype=float)), max_eval=max_eval, ftol=REDUCED_FTOL,
+                f_abs=F_ABS,
+                give_up=lambda f, it: it >= GIVE_UP_AFTER and f > GIVE_UP_RATIO * best_f)
+    out.x = chart.to_q(out.x)
+    problem.evaluations += red.evaluations - before
+    return out, red
+
+
+def to_geometric(problem, red, q):
+    """The reduced solution q as a full Elastica and foot parameters (free ends: re-cut)."""
+    curve = red.elastica(q)
+    if curve is None:
+        return None
+    fp = problem.foot(problem.tau0)
+    p = curve.params
+    tau = fp.feet_at(p)
+    if tau is None:
+        return None
+    if not problem.mode.startswith("ends"):
+        # with free ends the first and last samples sit at t = 0 and 1 (fit_projection.recut)
+        t_ends = feet(curve, problem.P[[0, -1]], np.array([0.0, 1.0]))
+        full = np.concatenate([[t_ends[0]], tau[1:-1], [t_ends[1]]])
+        q_new, full = recut(q, full)
+        if not (q_new[2] != 0 and np.all(np.isfinite(full))):
+            return None
+        p = np.array([q_new[0], q_new[1], q_new[2], curve.S, curve.phi, curve.x0, curve.y0])
+        fp = problem.foot(np.clip(full, 0.0, 1.0))
+    return fp, p
+
+
+def geometric_solve(problem, fp, p, *, max_eval=FOOT_EVAL):
+    """LM on F⊥ then NLopt SLSQP from its answer: (SLSQP outcome, FootProblem, Elastica, LM outcome).
+
+    With held ends the LM runs in q alone (:class:`.fit_foot.HeldEndsFootProblem`),
+    SLSQP in all seven parameters.
+    """
+    before = fp.evaluations
+    if problem.mode.startswith("ends"):
+        held = HeldEndsFootProblem(problem, p[:3], fp.tau)
+        chart = LogChart(p[:3])
+        lm = solve(_charted(held.model, chart), chart.to_z(p[:3]), max_eval=max_eval, ftol=1e-10,
+                   f_abs=F_ABS)
+        problem.evaluations += held.evaluations
+        if not np.isfinite(lm.f):
+            return None
+        held.model(chart.to_q(lm.x))
+        p = held.curve.params
+        fp.tau = held.tau
+    else:
+        charted = ChartedProblem(fp, p)
+        v0 = charted.chart.to_v(p)
+        if charted.regular(v0):      # k = 0 (a line) is the chart's one singular point
+            lm = solve(charted.model, v0, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS)
+            p_lm = charted.to_p(lm.x)
+            lm.x = p_lm if p_lm is not None else p
+        else:
+            lm = solve(fp.model, p, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS)
+    final = slsqp_finish(fp, lm.x if not problem.mode.startswith("ends") else p)
+    problem.evaluations += fp.evaluations - before
+    if final is None:
+        return None
+    try:
+        curve, _ = signed_curve(final.x)
+    except ElasticaError:  # S <= 0 or ℓ = 0: no candidate
+        return None
+    fp.tau = fp.feet_at(final.x)
+    if not (lm.converged and final.converged):
+        return _polished(problem, final, fp, curve, lm, max_eval)
+    return final, fp, curve, lm
+
+
+def _polished(problem, final, fp, curve, lm, max_eval):
+    """The restarted-SLSQP polish (:mod:`.fit_polish`) from where LM stalled, in the seven
+    parameters and then in the intrinsic chart; the lower converged answer is kept."""
+    common = dict(theta_a=problem.theta_a, theta_b=problem.theta_b, max_eval=POLISH_EVAL)
+    best = (final, fp, curve, lm)
+    for intrinsic in (False, True):
+        out, fp2, curve2 = polish(best[2], problem.P, problem.weights, best[1].tau, problem.mode,
+                                  intrinsic=intrinsic, **common)
+        problem.evaluations += fp2.evaluations
+        if out.f <= best[0].f * (1.0 + 1e-9) + F_ABS and (out.converged or not best[0].converged):
+            best = (out, fp2, curve2, lm)
+    return best

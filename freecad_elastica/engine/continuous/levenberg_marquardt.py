@@ -1,0 +1,142 @@
+"""Levenberg–Marquardt for ½|r(x)|² subject to c(x) = 0, for a few parameters and constraints.
+
+Each iteration linearizes at x and solves min ½|r + Jδ|² + ½μ|δ̂|² subject to
+c + Cδ = 0, in Marquardt's scaled variables δ̂ = D·δ (D: the largest column
+norms of J seen so far), by the null-space method: δ̂ = t·δ̂_c + N·y with δ̂_c the
+least-norm solution of the linearized constraints, t ∈ (0, 1] shortened with
+each rejected step (a far infeasible start), and N an orthonormal basis of
+their null space.  A thin QR of J, taken once per evaluation, makes every
+damped solve a 7×7 problem whatever the number of residuals.  A step is kept
+when it lowers the exact ℓ1 merit F + ρ|c|₁ (ρ above twice the multipliers'
+estimate); μ follows Nielsen's rule.  It stops when a kept step promises less
+than ``ftol``·F, moves x by less than ``xtol`` (scaled), or the evaluation
+budget is spent.  Gauss–Newton quality near a solution: quadratic on
+zero-residual problems, which is what exact recovery needs.
+
+``model(x)`` returns ``(r, J, c, C)`` (c, C may be None when there are no
+constraints) or None where x is outside the model's domain.
+"""
+
+import dataclasses
+
+import numpy as np
+
+
+@dataclasses.dataclass
+class LMOutcome:
+    x: np.ndarray
+    f: float
+    violation: float
+    evaluations: int
+    iterations: int
+    converged: bool
+    message: str
+    state: tuple = None   # (r, J, c, C) at x
+
+
+#: a step may not raise the constraint violation above this (ℓ1, problem units) ...
+C_ALLOW = 1e-4
+#: ... and this many rejected steps in a row end the solve (at a minimum to rounding)
+MAX_REJECTED = 8
+#: constraint violation (ℓ1) below which the stopping tests may end a solve
+C_TOL = 1e-11
+
+
+def _violation(c):
+    return float(np.abs(c).sum()) if c is not None else 0.0
+
+
+def _merit(f, c, rho):
+    return f + (rho * float(np.abs(c).sum()) if c is not None else 0.0)
+
+
+def solve(model, x0, *, max_eval=60, ftol=1e-12, xtol=1e-13, f_abs=0.0, mu0=1e-6,
+          give_up=None):
+    """Minimize ½|r|² s.t. c = 0 from x0 (see module doc).  ``give_up(f, it)`` → True ends early."""
+    x = np.asarray(x0, dtype=float)
+    state = model(x)
+    evals = 1
+    if state is None:
+        return LMOutcome(x, np.inf, np.inf, evals, 0, False, "start outside the model's domain")
+    r, J, c, C = state
+    f = 0.5 * float(r @ r)
+    n = len(x)
+    D = np.maximum(np.sqrt((J * J).sum(axis=0)), 1e-300)
+    mu, nu, rho, tc = None, 2.0, 0.0, 1.0
+    iters = rejected = 0
+    message = "evaluation limit (%d) reached" % max_eval
+    converged = False
+    while evals < max_eval:
+        if give_up is not None and give_up(f, iters):
+            message = "abandoned (worse than another start)"
+            break
+        D = np.maximum(D, np.sqrt((J * J).sum(axis=0)))
+        Js = J / D
+        Q, R = np.linalg.qr(Js)
+        qtr = Q.T @ r
+        g = R.T @ qtr                         # scaled gradient Jsᵀ r
+        if c is not None and len(c):
+            Cs = C / D
+            U, sv, Vt = np.linalg.svd(Cs)
+            m = int(np.sum(sv > 1e-14 * max(sv.max(), 1e-300)))
+            V = Vt.T
+            N = V[:, m:]
+            dc = -V[:, :m] @ ((U[:, :m].T @ c) / sv[:m])
+            lam = np.linalg.lstsq(Cs.T, -g, rcond=None)[0]
+            rho = max(rho, 2.0 * float(np.abs(lam).max()) + 1e-300)
+        else:
+            N, dc = np.eye(n), np.zeros(n)
+        RN = R @ N
+        H = RN.T @ RN
+        b = -(RN.T @ (qtr + R @ (tc * dc)))
+        h_max = max(float(np.diag(H).max()) if H.size else 1.0, 1e-300)
+        if mu is None:
+            mu = mu0 * h_max
+        if N.shape[1] == 0:
+            y = np.zeros(0)
+        else:
+            y = np.linalg.solve(H + mu * np.eye(N.shape[1]), b)
+        ds = tc * dc + N @ y
+        lin = qtr + R @ (tc * dc) + RN @ y
+        pred_f = 0.5 * float(qtr @ qtr - lin @ lin)   # the part of r outside J's range stays
+        cnorm = float(np.abs(c).sum()) if c is not None else 0.0
+        if cnorm > 0 and pred_f + rho * tc * cnorm <= 0:   # ρ too small for this step
+            rho = 2.0 * (-pred_f / (tc * cnorm)) + rho
+        pred = pred_f + rho * tc * cnorm       # the linearized violation is (1 − tc)·c
+        step = ds / D
+        if float(np.max(np.abs(ds))) <= xtol * (1.0 + float(np.max(np.abs(x * D)))):
+            converged, message = True, "step below tolerance"
+            break
+        if pred <= ftol * f + f_abs and cnorm <= C_TOL:
+            converged, message = True, "predicted decrease below tolerance"
+            break
+        x_new = x + step
+        new = model(x_new)
+        evals += 1
+        if new is not None:
+            r2, J2, c2, C2 = new
+            f2 = 0.5 * float(r2 @ r2)
+            gain = _merit(f, c, rho) - _merit(f2, c2, rho)
+            ratio = gain / pred if pred > 0 else -1.0
+        if (new is not None and np.isfinite(f2) and ratio > 1e-4
+                and _violation(c2) <= max(_violation(c), C_ALLOW)):
+            x, r, J, c, C, f = x_new, r2, J2, c2, C2, f2
+            state = new
+            iters += 1
+            mu *= max(0.1, 1.0 - (2.0 * ratio - 1.0) ** 3)
+            nu, tc = 2.0, 1.0
+            if gain <= ftol * f + f_abs and _violation(c) <= C_TOL:
+                converged, message = True, "decrease below tolerance"
+                break
+        else:
+            mu = max(mu * nu, 1e-3 * h_max)      # a small μ alone would take many rejections
+            nu *= 2.0
+            tc *= 0.25                         # a constraint correction too long for the model
+            rejected += 1
+            if rejected >= MAX_REJECTED:
+                converged, message = True, "no descent step left (at a minimum to rounding)"
+                break
+            continue
+        rejected = 0
+    viol = float(np.abs(c).max()) if c is not None and len(c) else 0.0
+    return LMOutcome(x, f, viol, evals, iters, converged, message, state)
