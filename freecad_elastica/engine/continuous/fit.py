@@ -197,7 +197,8 @@ def fit(points, *, fix_endpoints=False, fix_tangents=False, start=None, max_iter
     if start is not None and start.kind != "arc":
         init_curve = start
         warm = _warm(problem, start, max_eval or 40)
-        if warm is not None and warm[0].converged:
+        # kept when the local solve converged on the asked end conditions; else the cold pipeline
+        if warm is not None and warm[0].converged and warm[0].constraint_violation <= 1e-9:
             finished.append(warm)
     if not finished:
         finished = _cold(problem, guess, max_eval or 40)
