@@ -295,3 +295,41 @@ def estimate_geometry(points, *, half_window=None):
     return SampledGeometry(raw=xy, points=lv.coef[:, 0, :].copy(), s=s,
                            weights=trapezoid_weights(s), tangent=tangent, theta=theta,
                            curvature=lv.kappa, noise=noise, half_window=int(lv.m))
+
+
+@dataclasses.dataclass
+class ChordGeometry:
+    """The little a warm refit needs: chord arc length, its weights, the end tangent angles.
+
+    ``theta`` holds the tangent angles at the first and last sample only,
+    each from the same local quintic of half-window ``MIN_HALF`` that
+    :func:`estimate_geometry` fits there on clean samples (so on clean input
+    both give the same end tangents); the number of whole turns between them
+    is taken from ``turning``, the turning of the curve being refitted.
+    """
+
+    s: np.ndarray
+    weights: np.ndarray
+    theta: np.ndarray
+
+    @property
+    def length(self):
+        return float(self.s[-1])
+
+
+def chord_geometry(points, turning):
+    """:class:`ChordGeometry` of a clean sample (O(n), a few dozen numpy calls)."""
+    xy = np.asarray(points, dtype=float)
+    s = chord_arclength(xy)
+    w = 2 * MIN_HALF + 1
+    if len(xy) < w:
+        raise ElasticaError("at least %d points are needed for a warm refit; got %d"
+                            % (w, len(xy)))
+    ends = []
+    for part, index in ((xy[:w], 0), (xy[-w:], -1)):
+        lv = _level(chord_arclength(part), part, MIN_HALF, noise=0.0)
+        d = lv.d1[index]
+        ends.append(float(np.arctan2(d[1], d[0])))
+    ta, tb = ends
+    tb += 2 * np.pi * np.round((ta + turning - tb) / (2 * np.pi))
+    return ChordGeometry(s=s, weights=trapezoid_weights(s), theta=np.array([ta, tb]))

@@ -34,7 +34,8 @@ class SLSQPOutcome:
 
 
 def minimize(fun, x0, *, eq=None, n_eq=0, lower=None, upper=None, ftol_rel=1e-15,
-             ftol_abs=0.0, xtol_rel=1e-12, max_eval=2000, eq_tol=None, feas_tol=None):
+             ftol_abs=0.0, xtol_rel=1e-12, max_eval=2000, eq_tol=None, feas_tol=None,
+             xtol_abs=0.0):
     """Minimize ``fun(x) -> (f, grad)`` subject to ``eq(x) -> (c, jac) == 0``.
 
     ``eq`` returns a vector of ``n_eq`` constraint values and their (n_eq, n)
@@ -105,6 +106,8 @@ def minimize(fun, x0, *, eq=None, n_eq=0, lower=None, upper=None, ftol_rel=1e-15
     if ftol_abs:
         opt.set_ftol_abs(ftol_abs)
     opt.set_xtol_rel(xtol_rel)
+    if xtol_abs:
+        opt.set_xtol_abs(float(xtol_abs))
     opt.set_maxeval(int(max_eval))
     try:
         x = opt.optimize(x0)

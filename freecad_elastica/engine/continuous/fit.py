@@ -28,7 +28,8 @@ from .elastica import Elastica
 from .fit_foot import feet
 from .fit_projection import foot_parameters
 from .fit_reduced import wrap_angle
-from .fit_stages import K_MAX, NormalizedProblem, geometric_solve, reduced_solve, to_geometric  # noqa: F401
+from .fit_stages import (K_MAX, NormalizedProblem, finish, geometric_lm, geometric_solve,
+                         reduced_solve, to_geometric)
 from .fit_starts import shape_scan
 from .initializer import initial_guess
 from ..errors import ElasticaError
@@ -43,6 +44,8 @@ N_SOLVE = 10
 #: reduced solutions within this factor of the best go on to the geometric stage (at most 2)
 GEOMETRIC_RATIO = 1.3
 N_GEOMETRIC = 2
+#: evaluations per local solve unless ``max_iter`` says otherwise
+DEFAULT_EVAL = 40
 #: the largest evaluation budget ``max_iter`` may ask for
 MAX_EVAL_LIMIT = 100000
 
@@ -110,14 +113,25 @@ def _cold(problem, guess, max_eval):
         solved.append((out.f, out.x))
         best_f = min(best_f, out.f)
     solved.sort(key=operator.itemgetter(0))
-    finished = []
-    for f, q in solved[:N_GEOMETRIC]:
-        if f > GEOMETRIC_RATIO * solved[0][0]:
+    candidates = []
+    taken = []
+    for f, q in solved:
+        if f > GEOMETRIC_RATIO * solved[0][0] or len(taken) >= N_GEOMETRIC:
             break
-        done = finish_start(problem, red, q, max_eval)
+        if any(abs(f - g) <= 1e-9 * g for g in taken):
+            continue                     # the same minimum reached from another start
+        taken.append(f)
+        red.fun(q)                       # (a, b) at q for the full Elastica
+        start = to_geometric(problem, red, q)
+        done = geometric_lm(problem, *start, max_eval=max_eval) if start is not None else None
         if done is not None:
-            finished.append(done)
-    return finished
+            candidates.append(done)
+    if not candidates:
+        return []
+    # SLSQP confirms the best LM answer only
+    lm, fp = min(candidates, key=lambda item: item[0].f)
+    done = finish(problem, lm, fp, max_eval=max_eval)
+    return [done] if done is not None else []
 
 
 def finish_start(problem, red, q, max_eval):
@@ -188,28 +202,43 @@ def fit(points, *, fix_endpoints=False, fix_tangents=False, start=None, max_iter
     if start is not None and not isinstance(start, Elastica):
         raise ElasticaError("start must be an Elastica")
     tangents = _check_tangents(tangents)
+    if start is not None and start.kind != "arc":
+        result = _warm_fit(pts, mode, tangents, start, max_eval or DEFAULT_EVAL)
+        if result is not None:
+            return result
     problem, guess = make_problem(pts, mode, tangents)
     _, degenerate = _guess_starts(guess)
     if tangents is None:
         _exact_tangents_of_degenerate(problem, pts, degenerate)
-    finished = []
-    init_curve = guess.elastica
-    if start is not None and start.kind != "arc":
-        init_curve = start
-        warm = _warm(problem, start, max_eval or 40)
-        # kept when the local solve converged on the asked end conditions; else the cold pipeline
-        if warm is not None and warm[0].converged and warm[0].constraint_violation <= 1e-9:
-            finished.append(warm)
-    if not finished:
-        finished = _cold(problem, guess, max_eval or 40)
     candidates = []
-    for out, fp, curve, _ in finished:
+    for out, fp, curve, _ in _cold(problem, guess, max_eval or DEFAULT_EVAL):
         candidates.append((problem.to_user(curve), out, out.iterations, fp.tau))
     for curve in degenerate + _constrained_degenerate(problem, pts, mode):
         candidates.append((curve, None, 0, None))
     if not candidates:
         raise ElasticaError("no elastica could be fitted to these points")
-    return _choose(problem, pts, candidates, dict(guess.residuals), init_curve, mode)
+    init = start if start is not None else guess.elastica
+    return _choose(problem, pts, candidates, dict(guess.residuals), init, mode)
+
+
+def _warm_fit(pts, mode, tangents, start, max_eval):
+    """The warm refit's result, or None when its local solve does not converge on the
+    asked end conditions (then the cold pipeline runs).
+
+    No initializer and no full geometry estimate: chord-length weights and
+    the end tangents of :func:`~..sampled_geometry.chord_geometry`, the
+    whole turns counted on ``start``.
+    """
+    turning = float(np.diff(start.tangent_angle(np.array([0.0, 1.0])))[0])
+    problem = NormalizedProblem(pts, mode, tangents, warm_turning=turning)
+    warm = _warm(problem, start, max_eval)
+    if warm is None or not (warm[0].converged and warm[0].constraint_violation <= 1e-9):
+        return None
+    out, fp, curve, lm = warm
+    R4_start = r4(lm.f_start * problem.scale ** 3, problem.geom.length * problem.scale) \
+        if np.isfinite(lm.f_start) else np.nan
+    return _choose(problem, pts, [(problem.to_user(curve), out, out.iterations, fp.tau)],
+                   {"R4": R4_start}, start, mode)
 
 
 def _check_tangents(tangents):

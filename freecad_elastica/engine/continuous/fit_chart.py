@@ -68,6 +68,25 @@ DATA_TOL = 1e-14
 DATA_ACCEPT = 1e-12
 
 
+def _solve3(J, b):
+    """J⁻¹b for a 3×3 J by Cramer's rule (np.linalg.solve costs 10× more under OpenBLAS threads)."""
+    a, c = J.tolist(), b.tolist()
+    det = (a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+           - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+           + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]))
+    if not (det != 0.0 and math.isfinite(det)):
+        raise np.linalg.LinAlgError("singular curvature-data Jacobian")
+    x = []
+    for j in range(3):
+        m = [row[:] for row in a]
+        for i in range(3):
+            m[i][j] = c[i]
+        x.append((m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+                  - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                  + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])) / det)
+    return np.array(x)
+
+
 def shape_from_data(u, q_near, iterations=12):
     """(k, s0, ℓ) with curvature_data = u, by damped Newton from q_near; None if it fails.
 
@@ -83,7 +102,7 @@ def shape_from_data(u, q_near, iterations=12):
             if norm <= DATA_TOL * scale:
                 break
             r, J = curvature_data(q)
-            dq = np.linalg.solve(J, target - r)
+            dq = _solve3(J, target - r)
             step, improved = 1.0, False
             # backtrack (keep k > 0 and ℓ's sign, reduce |r|) only while |r| is not yet
             # acceptable; near the rounding floor a full step that fails ends Newton
@@ -163,9 +182,11 @@ class ChartedProblem:
             if p is not None:
                 try:
                     D = self.chart.dv_dp(p)
-                    if np.linalg.cond(D) > 1e14:  # k = 0: s0 is no coordinate of u
+                    # an SVD, not inv: OpenBLAS threads LAPACK's inverse even at 7×7
+                    U, sv, Vt = np.linalg.svd(D)
+                    if not sv[-1] > 1e-14 * sv[0]:  # k = 0: s0 is no coordinate of u
                         raise np.linalg.LinAlgError("singular chart")
-                    T = np.linalg.inv(D)  # dp/dv
+                    T = (Vt.T / sv) @ U.T  # dp/dv
                 except (np.linalg.LinAlgError, ElasticaError):
                     p = None
             self._key, self._val = key, (p, T)

@@ -36,6 +36,12 @@ from ..slsqp import minimize
 FEET_ITERATIONS = 12
 #: SLSQP's relative objective tolerance in the finish (the LM answer is already a minimum)
 FINISH_FTOL = 1e-9
+#: ... and its step tolerance in y (p = p0 + M·y: residuals move by about |Δy|)
+FINISH_XTOL = 1e-11
+#: ... and a run that gains less than this fraction of F confirms the point
+CONFIRM_GAIN = 1e-8
+#: F below which gains do not matter (normalized frame: distances ~1e-12 of the length)
+F_NEGLIGIBLE = 1e-24
 _MIRROR = np.array([-1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0])
 
 
@@ -66,7 +72,7 @@ def frame(el, t):
     return pts, vel, kappa
 
 
-def feet(el, X, t, iterations=FEET_ITERATIONS, tol=1e-15):
+def feet(el, X, t, iterations=FEET_ITERATIONS, tol=1e-13):
     """Foot-point parameters of the samples X (m, 2) on el, Newton from t.
 
     Newton on f(t) = (γ(t) − x)·γ'(t) with f' = |γ'|² + (γ − x)·γ'' and
@@ -77,6 +83,7 @@ def feet(el, X, t, iterations=FEET_ITERATIONS, tol=1e-15):
     t = np.array(t, dtype=float)
     L = el.length
     LL = L * L
+    last = np.inf
     for _ in range(iterations):
         g, v, kap = frame(el, t)
         d = g - X
@@ -85,8 +92,11 @@ def feet(el, X, t, iterations=FEET_ITERATIONS, tol=1e-15):
         f2 = np.where(f2 > 0.1 * LL, f2, LL)
         dt = np.clip(-f1 / f2, -0.05, 0.05)
         t += dt
-        if float(np.max(np.abs(dt))) < tol:
+        step = float(np.max(np.abs(dt)))
+        # Newton converges quadratically: after a step below 1e-7 the next error is ~1e-14
+        if step < tol or last < 1e-7:
             break
+        last = step
     return t
 
 
@@ -128,7 +138,7 @@ class FootProblem:
             t_all = np.concatenate([tau, [0.0, 1.0]])
             J = el.jacobian(t_all)                       # one evaluation with ∂/∂k ...
             g = el.points(t_all)                         # ... serves all of these
-            v = el.velocity(t_all[:n])
+            v = el.velocity(t_all)[:n]                   # same t: the same evaluation
             theta = el.tangent_angle(t_all[n:]) if self.tangents else None
             Jt = el.tangent_angle_jacobian(t_all[n:]) if self.tangents else None
         if mirrored:
@@ -190,13 +200,18 @@ class FootProblem:
         return out[2], out[3]
 
 
-def _root_inverse(H):
-    vals, vecs = np.linalg.eigh(0.5 * (H + H.T))
-    vals = np.maximum(vals, 1e-14 * max(float(vals.max()), 1e-300))
-    return (vecs / np.sqrt(vals)) @ vecs.T
+def root_inverse_of_gram(J, floor=1e-7):
+    """(JᵀJ)^(−1/2) from the SVD of J (singular values floored at ``floor``·σ_max).
+
+    The Gauss–Newton preconditioner; from J rather than JᵀJ (its condition
+    is squared there), and by an SVD (OpenBLAS threads eigh even at 7×7).
+    """
+    _, sv, Vt = np.linalg.svd(J, full_matrices=False)
+    sv = np.maximum(sv, floor * max(float(sv.max()), 1e-300))
+    return (Vt.T / sv) @ Vt
 
 
-def slsqp_finish(prob, p, max_eval=30):
+def slsqp_finish(prob, p, max_eval=3):
     """NLopt SLSQP on F⊥ from p (a Levenberg–Marquardt solution): the reported constrained fit.
 
     The foot points are frozen at p's (so F⊥ is a function of p alone, as
@@ -211,7 +226,7 @@ def slsqp_finish(prob, p, max_eval=30):
     prob.frozen_feet = out0[4].copy()
     prob._key = None
     J = out0[1]
-    M = _root_inverse(J.T @ J)
+    M = root_inverse_of_gram(J)
 
     def fun(y):
         f, g = prob.fun(p + M @ y)
@@ -221,9 +236,16 @@ def slsqp_finish(prob, p, max_eval=30):
         c, C = prob.eq(p + M @ y)
         return c, C @ M
 
+    f0 = prob.fun(p)[0]
     out = minimize(fun, np.zeros(7), eq=eq if prob.n_eq else None, n_eq=prob.n_eq,
                    max_eval=max_eval, eq_tol=1e-13, feas_tol=1e-10, xtol_rel=0.0,
-                   ftol_rel=FINISH_FTOL, ftol_abs=1e-30)
+                   ftol_rel=FINISH_FTOL, ftol_abs=1e-30, xtol_abs=FINISH_XTOL)
+    if (not out.converged and out.constraint_violation <= 1e-10
+            and f0 - out.f <= CONFIRM_GAIN * f0 + F_NEGLIGIBLE):
+        # SLSQP kept probing but found nothing: the LM point is its minimum
+        out.converged = True
+        out.message = ("SLSQP confirms the Gauss-Newton point (gains < %g of F in %d evaluations)"
+                       % (CONFIRM_GAIN, out.evaluations))
     out.x = p + M @ out.x
     prob.frozen_feet = None
     prob._key = None

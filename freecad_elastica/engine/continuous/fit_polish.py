@@ -57,9 +57,10 @@ def _decrement(prob, p, M, n_eq):
 
 
 def _root_inverse(H):
-    vals, vecs = np.linalg.eigh(0.5 * (H + H.T))
+    """H^(−1/2) of a symmetric PSD H, by an SVD (OpenBLAS threads eigh even at 7×7)."""
+    U, vals, _ = np.linalg.svd(0.5 * (H + H.T))
     vals = np.maximum(vals, 1e-12 * max(float(vals.max()), 1e-300))
-    return (vecs / np.sqrt(vals)) @ vecs.T
+    return (U / np.sqrt(vals)) @ U.T
 
 
 def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400, intrinsic=False):

@@ -23,7 +23,7 @@ from .fit_polish import polish
 from .fit_projection import recut
 from .fit_reduced import ReducedProblem
 from .levenberg_marquardt import solve
-from ..sampled_geometry import estimate_geometry
+from ..sampled_geometry import chord_geometry, estimate_geometry
 
 #: a shape that drifts past this k is the circle's valley: the exact arc covers it
 K_MAX = 30.0
@@ -35,10 +35,10 @@ POLISH_EVAL = 400
 #: the reduced stage stops when a step gains less than this fraction of F (the
 #: geometric stage that follows moves the optimum by more: §4's pairing is off by O(h²))
 REDUCED_FTOL = 1e-4
-#: a reduced solve is abandoned when, after this many iterations, F exceeds
+#: a reduced solve is abandoned when, after this many evaluations, F exceeds
 #: GIVE_UP_RATIO × the best F found so far
-GIVE_UP_AFTER = 3
-GIVE_UP_RATIO = 4.0
+GIVE_UP_AFTER = 5
+GIVE_UP_RATIO = 3.0
 #: absolute floor of F in the normalized frame (distances ~1e-15 of the length)
 F_ABS = 1e-30
 
@@ -46,11 +46,14 @@ F_ABS = 1e-30
 class NormalizedProblem:
     """The sample moved and scaled to unit chord length, and what every local solve needs."""
 
-    def __init__(self, pts, mode, tangents, geometry=None):
+    def __init__(self, pts, mode, tangents, geometry=None, warm_turning=None):
         self.centre = pts.mean(axis=0)
         self.scale = float(np.hypot(*np.diff(pts, axis=0).T).sum())
         self.P = (pts - self.centre) / self.scale
-        self.geom = geometry if geometry is not None else estimate_geometry(self.P)
+        if warm_turning is not None:      # a warm refit: chord geometry, the start's turns
+            self.geom = chord_geometry(self.P, warm_turning)
+        else:
+            self.geom = geometry if geometry is not None else estimate_geometry(self.P)
         self.weights = self.geom.weights
         self.tau0 = self.geom.s / self.geom.length
         theta = self.geom.theta
@@ -140,7 +143,7 @@ def reduced_solve(problem, q, *, max_eval=REDUCED_EVAL, best_f=np.inf, red=None)
     before = red.evaluations
     out = solve(_charted(model, chart), chart.to_z(np.asarray(q, dtype=float)), max_eval=max_eval, ftol=REDUCED_FTOL,
                 f_abs=F_ABS,
-                give_up=lambda f, it: it >= GIVE_UP_AFTER and f > GIVE_UP_RATIO * best_f)
+                give_up=lambda f, ev: ev >= GIVE_UP_AFTER and f > GIVE_UP_RATIO * best_f)
     out.x = chart.to_q(out.x)
     problem.evaluations += red.evaluations - before
     return out, red
@@ -168,34 +171,44 @@ def to_geometric(problem, red, q):
     return fp, p
 
 
-def geometric_solve(problem, fp, p, *, max_eval=FOOT_EVAL):
-    """LM on F⊥ then NLopt SLSQP from its answer: (SLSQP outcome, FootProblem, Elastica, LM outcome).
+def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL):
+    """LM on F⊥ from p: (LMOutcome with .x the seven parameters, FootProblem with its feet).
 
-    With held ends the LM runs in q alone (:class:`.fit_foot.HeldEndsFootProblem`),
-    SLSQP in all seven parameters.
+    With held ends the LM runs in q alone (:class:`.fit_foot.HeldEndsFootProblem`,
+    log chart); with free ends in the intrinsic chart of :mod:`.fit_chart`
+    (in the seven parameters where that chart is singular: k = 0).
     """
-    before = fp.evaluations
     if problem.mode.startswith("ends"):
         held = HeldEndsFootProblem(problem, p[:3], fp.tau)
         chart = LogChart(p[:3])
         lm = solve(_charted(held.model, chart), chart.to_z(p[:3]), max_eval=max_eval, ftol=1e-10,
                    f_abs=F_ABS)
         problem.evaluations += held.evaluations
-        if not np.isfinite(lm.f):
+        if not np.isfinite(lm.f) or held.model(chart.to_q(lm.x)) is None:
             return None
-        held.model(chart.to_q(lm.x))
-        p = held.curve.params
+        lm.x = held.curve.params
         fp.tau = held.tau
+        return lm, fp
+    before = fp.evaluations
+    charted = ChartedProblem(fp, p)
+    v0 = charted.chart.to_v(p)
+    if charted.regular(v0):
+        lm = solve(charted.model, v0, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS)
+        p_lm = charted.to_p(lm.x)
+        lm.x = p_lm if p_lm is not None else p
     else:
-        charted = ChartedProblem(fp, p)
-        v0 = charted.chart.to_v(p)
-        if charted.regular(v0):      # k = 0 (a line) is the chart's one singular point
-            lm = solve(charted.model, v0, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS)
-            p_lm = charted.to_p(lm.x)
-            lm.x = p_lm if p_lm is not None else p
-        else:
-            lm = solve(fp.model, p, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS)
-    final = slsqp_finish(fp, lm.x if not problem.mode.startswith("ends") else p)
+        lm = solve(fp.model, p, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS)
+    problem.evaluations += fp.evaluations - before
+    if not np.isfinite(lm.f):
+        return None
+    return lm, fp
+
+
+def finish(problem, lm, fp, *, max_eval=FOOT_EVAL):
+    """NLopt SLSQP from the LM answer (the reported fit), the polish where LM stalled:
+    (SLSQP outcome, FootProblem, Elastica, LM outcome) or None."""
+    before = fp.evaluations
+    final = slsqp_finish(fp, lm.x)
     problem.evaluations += fp.evaluations - before
     if final is None:
         return None
@@ -207,6 +220,12 @@ def geometric_solve(problem, fp, p, *, max_eval=FOOT_EVAL):
     if not (lm.converged and final.converged):
         return _polished(problem, final, fp, curve, lm, max_eval)
     return final, fp, curve, lm
+
+
+def geometric_solve(problem, fp, p, *, max_eval=FOOT_EVAL):
+    """:func:`geometric_lm` then :func:`finish`."""
+    done = geometric_lm(problem, fp, p, max_eval=max_eval)
+    return None if done is None else finish(problem, *done, max_eval=max_eval)
 
 
 def _polished(problem, final, fp, curve, lm, max_eval):

@@ -32,6 +32,7 @@ class LMOutcome:
     converged: bool
     message: str
     state: tuple = None   # (r, J, c, C) at x
+    f_start: float = np.nan
 
 
 #: a step may not raise the constraint violation above this (ℓ1, problem units) ...
@@ -52,52 +53,61 @@ def _merit(f, c, rho):
 
 def solve(model, x0, *, max_eval=60, ftol=1e-12, xtol=1e-13, f_abs=0.0, mu0=1e-6,
           give_up=None):
-    """Minimize ½|r|² s.t. c = 0 from x0 (see module doc).  ``give_up(f, it)`` → True ends early."""
+    """Minimize ½|r|² s.t. c = 0 from x0 (see module doc).
+
+    ``give_up(f, evaluations)`` → True ends the solve early (a multi-start
+    abandons a start that is clearly worse than another's answer).
+    """
+    with np.errstate(over="ignore", invalid="ignore"):   # wild trial steps are rejected, not warned
+        return _solve(model, x0, max_eval, ftol, xtol, f_abs, mu0, give_up)
+
+
+def _solve(model, x0, max_eval, ftol, xtol, f_abs, mu0, give_up):
     x = np.asarray(x0, dtype=float)
     state = model(x)
     evals = 1
     if state is None:
         return LMOutcome(x, np.inf, np.inf, evals, 0, False, "start outside the model's domain")
     r, J, c, C = state
-    f = 0.5 * float(r @ r)
+    f = f_start = 0.5 * float(r @ r)
     n = len(x)
     D = np.maximum(np.sqrt((J * J).sum(axis=0)), 1e-300)
     mu, nu, rho, tc = None, 2.0, 0.0, 1.0
     iters = rejected = 0
+    fresh = True
     message = "evaluation limit (%d) reached" % max_eval
     converged = False
     while evals < max_eval:
-        if give_up is not None and give_up(f, iters):
+        if give_up is not None and give_up(f, evals):
             message = "abandoned (worse than another start)"
             break
-        D = np.maximum(D, np.sqrt((J * J).sum(axis=0)))
-        Js = J / D
-        Q, R = np.linalg.qr(Js)
-        qtr = Q.T @ r
-        g = R.T @ qtr                         # scaled gradient Jsᵀ r
-        if c is not None and len(c):
-            Cs = C / D
-            U, sv, Vt = np.linalg.svd(Cs)
-            m = int(np.sum(sv > 1e-14 * max(sv.max(), 1e-300)))
-            V = Vt.T
-            N = V[:, m:]
-            dc = -V[:, :m] @ ((U[:, :m].T @ c) / sv[:m])
-            lam = np.linalg.lstsq(Cs.T, -g, rcond=None)[0]
-            rho = max(rho, 2.0 * float(np.abs(lam).max()) + 1e-300)
-        else:
-            N, dc = np.eye(n), np.zeros(n)
-        RN = R @ N
-        H = RN.T @ RN
-        b = -(RN.T @ (qtr + R @ (tc * dc)))
-        h_max = max(float(np.diag(H).max()) if H.size else 1.0, 1e-300)
+        if fresh:                              # a new point: factor once, reuse while rejecting
+            D = np.maximum(D, np.sqrt((J * J).sum(axis=0)))
+            U, sig, Vt = np.linalg.svd(J / D, full_matrices=False)
+            qtr = U.T @ r
+            R = sig[:, None] * Vt                 # Js = U·R, R small and square
+            g = R.T @ qtr                         # scaled gradient Jsᵀ r
+            if c is not None and len(c):
+                Uc, sv, Vct = np.linalg.svd(C / D)
+                m = int(np.sum(sv > 1e-14 * max(sv.max(), 1e-300)))
+                N = Vct[m:].T
+                dc = -Vct[:m].T @ ((Uc[:, :m].T @ c) / sv[:m])
+                # multipliers of min |g + Csᵀλ|: λ = −(Csᵀ)⁺ g
+                lam = -Uc[:, :m] @ ((Vct[:m] @ g) / sv[:m])
+                rho = max(rho, 2.0 * float(np.abs(lam).max()) + 1e-300)
+            else:
+                N, dc = np.eye(n), np.zeros(n)
+            RN = R @ N
+            U2, s2, V2t = np.linalg.svd(RN, full_matrices=False)
+            h_max = max(float(s2.max()) ** 2 if s2.size else 1.0, 1e-300)
+            fresh = False
         if mu is None:
             mu = mu0 * h_max
-        if N.shape[1] == 0:
-            y = np.zeros(0)
-        else:
-            y = np.linalg.solve(H + mu * np.eye(N.shape[1]), b)
+        base = qtr + R @ (tc * dc)
+        # (RNᵀRN + μI) y = −RNᵀ base, through the SVD of RN
+        y = -(V2t.T @ ((s2 / (s2 * s2 + mu)) * (U2.T @ base))) if s2.size else np.zeros(0)
         ds = tc * dc + N @ y
-        lin = qtr + R @ (tc * dc) + RN @ y
+        lin = base + RN @ y
         pred_f = 0.5 * float(qtr @ qtr - lin @ lin)   # the part of r outside J's range stays
         cnorm = float(np.abs(c).sum()) if c is not None else 0.0
         if cnorm > 0 and pred_f + rho * tc * cnorm <= 0:   # ρ too small for this step
@@ -121,7 +131,7 @@ def solve(model, x0, *, max_eval=60, ftol=1e-12, xtol=1e-13, f_abs=0.0, mu0=1e-6
         if (new is not None and np.isfinite(f2) and ratio > 1e-4
                 and _violation(c2) <= max(_violation(c), C_ALLOW)):
             x, r, J, c, C, f = x_new, r2, J2, c2, C2, f2
-            state = new
+            state, fresh = new, True
             iters += 1
             mu *= max(0.1, 1.0 - (2.0 * ratio - 1.0) ** 3)
             nu, tc = 2.0, 1.0
@@ -139,4 +149,4 @@ def solve(model, x0, *, max_eval=60, ftol=1e-12, xtol=1e-13, f_abs=0.0, mu0=1e-6
             continue
         rejected = 0
     viol = float(np.abs(c).max()) if c is not None and len(c) else 0.0
-    return LMOutcome(x, f, viol, evals, iters, converged, message, state)
+    return LMOutcome(x, f, viol, evals, iters, converged, message, state, f_start)
