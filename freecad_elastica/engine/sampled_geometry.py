@@ -69,8 +69,9 @@ MIN_HALF = 3
 LEPSKI = 2.0
 #: predicted curvature noise (fraction of the curvature scale) below which m stays minimal
 CLEAN_RATIO = 1e-6
-#: growth factor of the half-window ladder
+#: growth factor of the half-window ladder, and its widest half-window
 LADDER_GROWTH = 1.4
+MAX_HALF = 64
 
 
 @dataclasses.dataclass
@@ -201,7 +202,8 @@ def _noise(xy, coef, d1, resid_var):
 
 
 def _ladder(n):
-    top = max(MIN_HALF, (n - 1) // 4)
+    # capped: windows that grew with n made the cost O(n²) (100,000 samples: 9 s of 18)
+    top = max(MIN_HALF, min((n - 1) // 4, MAX_HALF))
     out, m = [], float(MIN_HALF)
     while int(round(m)) < top:
         if not out or int(round(m)) > out[-1]:
@@ -333,3 +335,33 @@ def chord_geometry(points, turning):
     ta, tb = ends
     tb += 2 * np.pi * np.round((ta + turning - tb) / (2 * np.pi))
     return ChordGeometry(s=s, weights=trapezoid_weights(s), theta=np.array([ta, tb]))
+
+
+@dataclasses.dataclass
+class DenseGeometry:
+    """Arc length, weights and tangent angle of a dense sample, from a subset's estimate."""
+
+    s: np.ndarray
+    weights: np.ndarray
+    theta: np.ndarray
+    curvature: np.ndarray
+
+    @property
+    def length(self):
+        return float(self.s[-1])
+
+
+def dense_geometry(points, index, subset):
+    """:class:`DenseGeometry` of all ``points`` from ``subset``, the estimate on ``points[index]``.
+
+    Within each interval of the subset, its fitted arc length is shared out
+    in proportion to the chord lengths of the dense samples (so noise, which
+    lengthens short chords, only redistributes length inside an interval),
+    and θ, κ are interpolated linearly in arc length.  This keeps the cost of
+    the geometry linear in the number of samples: the subset's windows, not
+    the dense ones, set the scale of the local fits.
+    """
+    c = chord_arclength(np.asarray(points, dtype=float))
+    s = np.interp(c, c[index], subset.s)
+    return DenseGeometry(s=s, weights=trapezoid_weights(s), theta=np.interp(s, subset.s, subset.theta),
+                         curvature=np.interp(s, subset.s, subset.curvature))

@@ -19,6 +19,7 @@ geometric stage from ``start`` alone and falls back to the cold pipeline
 only when that local solve fails.
 """
 
+import dataclasses
 import operator
 
 import numpy as np
@@ -34,6 +35,7 @@ from .fit_starts import shape_scan
 from .initializer import initial_guess
 from ..errors import ElasticaError
 from ..inputs import clean_points
+from ..sampled_geometry import dense_geometry, estimate_geometry
 from ..objective import r4
 from ..results import FitResult
 
@@ -44,6 +46,9 @@ N_SOLVE = 10
 #: reduced solutions within this factor of the best go on to the geometric stage (at most 2)
 GEOMETRIC_RATIO = 1.3
 N_GEOMETRIC = 2
+#: above this many samples the initializer and the geometry run on an even subset
+GEOMETRY_SAMPLES = 20000
+_NO_GEOMETRY = object()
 #: evaluations per local solve unless ``max_iter`` says otherwise
 DEFAULT_EVAL = 40
 #: the largest evaluation budget ``max_iter`` may ask for
@@ -87,7 +92,7 @@ def ranked_starts(problem, guess, keep=N_SOLVE):
     """
     qs, _ = _guess_starts(guess)
     qs.extend(shape_scan(problem.tau0, problem.geom.theta - problem.geom.theta[0], keep=N_SCAN))
-    red = problem.reduced()
+    red = problem.screening()
     scored = []
     for q in _distinct(qs):
         f = red.fun(q)[0]
@@ -101,7 +106,7 @@ def ranked_starts(problem, guess, keep=N_SOLVE):
 def _cold(problem, guess, max_eval):
     """Reduced solves from the ranked starts, the geometric stage on the best few."""
     starts, _ = ranked_starts(problem, guess, N_SOLVE)
-    red = problem.reduced()
+    red = problem.screening()
     solved = []
     best_f = np.inf
     for q in starts:
@@ -148,9 +153,28 @@ def finish_start(problem, red, q, max_eval):
 
 
 def make_problem(pts, mode, tangents=None):
-    """The initializer's guess and the normalized problem built on its geometry."""
-    guess = initial_guess(pts)
-    return NormalizedProblem(pts, mode, tangents, geometry=guess.geometry), guess
+    """The initializer's guess and the normalized problem built on its geometry.
+
+    Above ``GEOMETRY_SAMPLES`` samples the initializer (and with it the
+    geometry estimate) runs on an even subset and the dense geometry is
+    interpolated from it (:func:`~..sampled_geometry.dense_geometry`): the
+    cost stays linear in the number of samples.
+    """
+    n = len(pts)
+    if n <= GEOMETRY_SAMPLES:
+        guess = initial_guess(pts)
+        return NormalizedProblem(pts, mode, tangents, geometry=guess.geometry), guess
+    index = np.unique(np.round(np.linspace(0, n - 1, GEOMETRY_SAMPLES)).astype(int))
+    guess = initial_guess(pts[index])
+    problem = NormalizedProblem(pts, mode, tangents, geometry=_NO_GEOMETRY)
+    subset = guess.geometry
+    if subset is None:            # an exact line or arc: chord length is exact there
+        subset = estimate_geometry(problem.P[index])
+    else:                         # the initializer's frame: the subset's centroid and chord length
+        sub_scale = float(np.hypot(*np.diff(pts[index], axis=0).T).sum())
+        subset = dataclasses.replace(subset, s=subset.s * (sub_scale / problem.scale))
+    problem.set_geometry(dense_geometry(problem.P, index, subset))
+    return problem, guess
 
 
 def _warm(problem, start, max_eval):
@@ -274,13 +298,16 @@ def _exact_tangents_of_degenerate(problem, pts, degenerate):
 
 
 def _constrained_degenerate(problem, pts, mode):
-    """Exact lines/arcs meeting the end conditions (see :mod:`.constrained_arcs`)."""
-    w = problem.weights * problem.scale
+    """Exact lines/arcs meeting the end conditions (see :mod:`.constrained_arcs`); their
+    parameters are searched on the screening subset, their scores come from all samples."""
+    index = problem.screening_index()
+    pts = pts[index]
+    w = problem.screening_weights() * problem.scale
     if mode == "tangents":
-        return [arc_with_tangents(pts, w, problem.tau0, problem.theta_a, problem.turning)]
+        return [arc_with_tangents(pts, w, problem.tau0[index], problem.theta_a, problem.turning)]
     if not mode.startswith("ends"):
         return []
-    out = [best_arc_through_ends(pts, w, problem.tau0)]
+    out = [best_arc_through_ends(pts, w, problem.tau0[index])]
     if "tangents" in mode:
         arc = arc_with_start_tangent(pts, problem.theta_a)
         if arc is not None:

@@ -28,7 +28,10 @@ def foot_parameters(curve, points, tau, *, iterations=8):
     X = points[:, 0] + 1j * points[:, 1]
     t = np.array(tau, dtype=float)
     L = curve.length
-    step_cap = 0.5 / max(len(t) - 1, 1)
+    # a step in t is capped at 0.05 (not at half a sample spacing, which made dense samples
+    # far from their feet need thousands of iterations)
+    step_cap = 0.05
+    last = np.inf
     for _ in range(iterations):
         g = curve.points(t)
         v = curve.velocity(t)
@@ -42,8 +45,11 @@ def foot_parameters(curve, points, tau, *, iterations=8):
         f2 = np.where(f2 > 0.1 * L * L, f2, L * L)            # stay a descent step
         dt = np.clip(-f1 / f2, -step_cap, step_cap)
         t = t + dt
-        if np.max(np.abs(dt)) < 1e-15:
+        step = float(np.max(np.abs(dt)))
+        # quadratic convergence: one step after a step below 1e-7 the error is ~1e-14
+        if step < 1e-15 or last < 1e-7:
             break
+        last = step
     return t
 
 

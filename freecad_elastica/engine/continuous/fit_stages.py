@@ -23,6 +23,7 @@ from .fit_polish import polish
 from .fit_projection import recut
 from .fit_reduced import ReducedProblem
 from .levenberg_marquardt import solve
+from ..inputs import trapezoid_weights
 from ..sampled_geometry import chord_geometry, estimate_geometry
 
 #: a shape that drifts past this k is the circle's valley: the exact arc covers it
@@ -39,6 +40,8 @@ REDUCED_FTOL = 1e-4
 #: GIVE_UP_RATIO × the best F found so far
 GIVE_UP_AFTER = 5
 GIVE_UP_RATIO = 3.0
+#: the starts are ranked and solved on at most this many samples
+SCREENING_SAMPLES = 2000
 #: absolute floor of F in the normalized frame (distances ~1e-15 of the length)
 F_ABS = 1e-30
 
@@ -50,10 +53,20 @@ class NormalizedProblem:
         self.centre = pts.mean(axis=0)
         self.scale = float(np.hypot(*np.diff(pts, axis=0).T).sum())
         self.P = (pts - self.centre) / self.scale
+        self.tangents, self.mode = tangents, mode
+        self.evaluations = 0
         if warm_turning is not None:      # a warm refit: chord geometry, the start's turns
-            self.geom = chord_geometry(self.P, warm_turning)
-        else:
-            self.geom = geometry if geometry is not None else estimate_geometry(self.P)
+            self.set_geometry(chord_geometry(self.P, warm_turning))
+        elif geometry is None:
+            self.set_geometry(estimate_geometry(self.P))
+        elif hasattr(geometry, "weights"):
+            self.set_geometry(geometry)
+        # else the caller sets it (make_problem of a dense sample)
+
+    def set_geometry(self, geometry):
+        """Weights, arc-length fractions and the end tangents from a geometry estimate."""
+        self.geom = geometry
+        tangents = self.tangents
         self.weights = self.geom.weights
         self.tau0 = self.geom.s / self.geom.length
         theta = self.geom.theta
@@ -65,11 +78,30 @@ class NormalizedProblem:
             self.theta_b = tb + 2 * np.pi * np.round((self.theta_b - tb - (self.theta_a - ta))
                                                      / (2 * np.pi))
         self.turning = self.theta_b - self.theta_a
-        self.mode = mode
-        self.evaluations = 0
 
     def reduced(self, tau=None):
         return ReducedProblem(self.P, self.weights, self.tau0 if tau is None else tau,
+                              self.mode, theta_a=self.theta_a, turning=self.turning)
+
+    def screening_index(self):
+        """At most ``SCREENING_SAMPLES`` samples, evenly by index, both ends included."""
+        n = len(self.P)
+        if n <= SCREENING_SAMPLES:
+            return np.arange(n)
+        return np.unique(np.round(np.linspace(0, n - 1, SCREENING_SAMPLES)).astype(int))
+
+    def screening_weights(self):
+        """Trapezoid weights in arc length of the screening subset."""
+        index = self.screening_index()
+        return self.weights if len(index) == len(self.P) else trapezoid_weights(self.geom.s[index])
+
+    def screening(self):
+        """The reduced problem on the screening subset: the starts are ranked and solved
+        there (its cost does not grow with dense samples); the geometric stage uses all."""
+        index = self.screening_index()
+        if len(index) == len(self.P):
+            return self.reduced()
+        return ReducedProblem(self.P[index], self.screening_weights(), self.tau0[index],
                               self.mode, theta_a=self.theta_a, turning=self.turning)
 
     def foot(self, tau):
