@@ -66,8 +66,11 @@ def _distinct(qs):
     kept = []
     for q in qs:
         q = np.asarray(q, dtype=float)
-        if all(np.max(np.abs(q - p) / (1.0 + np.abs(p))) > 1e-3 for p in kept):
-            kept.append(q)
+        if kept:
+            K = np.array(kept)
+            if np.min(np.max(np.abs(q - K) / (1.0 + np.abs(K)), axis=1)) <= 1e-3:
+                continue
+        kept.append(q)
     return kept
 
 
@@ -128,7 +131,10 @@ def _cold(problem, guess, max_eval):
         taken.append(f)
         red.fun(q)                       # (a, b) at q for the full Elastica
         start = to_geometric(problem, red, q)
-        done = geometric_lm(problem, *start, max_eval=max_eval) if start is not None else None
+        # a second basin is abandoned once it is clearly above the first one's answer
+        best = min((c[0].f for c in candidates), default=np.inf)
+        done = (geometric_lm(problem, *start, max_eval=max_eval, best_f=best)
+                if start is not None else None)
         if done is not None:
             candidates.append(done)
     if not candidates:

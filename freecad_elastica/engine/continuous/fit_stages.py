@@ -203,7 +203,14 @@ def to_geometric(problem, red, q):
     return fp, p
 
 
-def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL):
+def _give_up_above(best_f):
+    """Abandon a geometric solve 3 evaluations in when it is 2 % above ``best_f``."""
+    if not np.isfinite(best_f):
+        return None
+    return lambda f, evaluations: evaluations >= 3 and f > 1.02 * best_f
+
+
+def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL, best_f=np.inf):
     """LM on F⊥ from p: (LMOutcome with .x the seven parameters, FootProblem with its feet).
 
     With held ends the LM runs in q alone (:class:`.fit_foot.HeldEndsFootProblem`,
@@ -214,7 +221,7 @@ def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL):
         held = HeldEndsFootProblem(problem, p[:3], fp.tau)
         chart = LogChart(p[:3])
         lm = solve(_charted(held.model, chart), chart.to_z(p[:3]), max_eval=max_eval, ftol=1e-10,
-                   f_abs=F_ABS)
+                   f_abs=F_ABS, give_up=_give_up_above(best_f))
         problem.evaluations += held.evaluations
         if not np.isfinite(lm.f) or held.model(chart.to_q(lm.x)) is None:
             return None
@@ -225,11 +232,13 @@ def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL):
     charted = ChartedProblem(fp, p)
     v0 = charted.chart.to_v(p)
     if charted.regular(v0):
-        lm = solve(charted.model, v0, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS)
+        lm = solve(charted.model, v0, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS,
+                   give_up=_give_up_above(best_f))
         p_lm = charted.to_p(lm.x)
         lm.x = p_lm if p_lm is not None else p
     else:
-        lm = solve(fp.model, p, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS)
+        lm = solve(fp.model, p, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS,
+                   give_up=_give_up_above(best_f))
     problem.evaluations += fp.evaluations - before
     if not np.isfinite(lm.f):
         return None
