@@ -110,21 +110,27 @@ def _cold(problem, guess, max_eval):
     """Reduced solves from the ranked starts, the geometric stage on the best few."""
     starts, _ = ranked_starts(problem, guess, N_SOLVE)
     red = problem.screening()
-    solved = []
+    solved, infeasible = [], []
     best_f = np.inf
     for q in starts:
         out, _ = reduced_solve(problem, q, max_eval=max_eval, best_f=best_f, red=red)
         if not np.isfinite(out.f) or abs(out.x[0]) > K_MAX or red.elastica(out.x) is None:
             continue
         if red.n_eq and out.violation > 1e-8:
+            infeasible.append((out.violation, out.f, out.x))
             continue
         solved.append((out.f, out.x))
         best_f = min(best_f, out.f)
     solved.sort(key=operator.itemgetter(0))
+    if not solved and infeasible:
+        # no start reached the asked end conditions in the reduced stage: the geometric
+        # stage (constraints by null-space steps, then SLSQP) starts from the nearest
+        infeasible.sort(key=operator.itemgetter(0))
+        solved = [(f, q) for _, f, q in infeasible[:N_GEOMETRIC]]
     candidates = []
     taken = []
     for f, q in solved:
-        if f > GEOMETRIC_RATIO * solved[0][0] or len(taken) >= N_GEOMETRIC:
+        if f > GEOMETRIC_RATIO * solved[0][0] and taken or len(taken) >= N_GEOMETRIC:
             break
         if any(abs(f - g) <= 1e-9 * g for g in taken):
             continue                     # the same minimum reached from another start

@@ -99,7 +99,7 @@ def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400, intri
             return (SLSQPOutcome(x=p_start, f=prob.fun(p_start)[0], evaluations=0,
                                  iterations=0, converged=False,
                                  message="intrinsic chart singular at the start",
-                                 constraint_violation=np.inf), prob, el)
+                                 constraint_violation=np.inf), foot, el)
     else:
         obj, x, to_p = prob, p_start, (lambda y: y)
     f_prev = obj.fun(x)[0]

@@ -45,8 +45,12 @@ def _table():
     for k in K_GRID:
         P = _period(k)
         s0 = np.linspace(0.0, P, N_S0, endpoint=False)
-        if P == 12.0:  # k = 1 (or near): the interesting part is around s = 0
-            s0 = np.linspace(-6.0, 6.0, N_S0)
+        if P == 12.0:
+            # k = 1 (or near): the loop is around s = 0, and the long straight tails on
+            # either side matter too — a piece that runs from a straight into an arc is
+            # best followed by a stretch of tail and loop (stadium spans: R4 0.0017 with
+            # s0 in ±6, 0.0002 with ±10)
+            s0 = np.linspace(-10.0, 10.0, N_S0)
         # |ℓ| from a sliver to two periods; the turning rate bounds it from below
         ell_mag = np.geomspace(0.02, 2.0 * P, N_ELL // 2)
         ell = np.concatenate([-ell_mag[::-1], ell_mag])
