@@ -4,7 +4,8 @@ All costs are CPU time (``time.process_time``, this process, all its threads)
 and, to be machine-independent, *model evaluations*: one model evaluation is
 a fresh ``Elastica(k, s0, ell, S, phi, x0, y0)`` plus ``.points(t)`` with
 len(t) = n, timed in the same run at the same n (median of a few hundred
-repetitions, on the initializer's start curve of C-shallow at that n).
+repetitions, on the initializer's start curve of C-shallow at that n, k moved
+by a relative 1e-9 each time so that no per-k constant is reused, as in a fit).
 R4 of every answer (the fit's and the peers') is measured the same way: by
 foot points (``foot_parameters``, 30 Newton steps from the chord parameters).
 Peers (free mode only): ``scipy.optimize.least_squares`` "lm" and "trf" on
@@ -46,9 +47,13 @@ def model_eval_time(n, reps=300):
         t = np.linspace(0.0, 1.0, n)
         Elastica(*params).points(t)
         times = []
-        for _ in range(reps if n <= 10000 else 50):
+        for i in range(reps if n <= 10000 else 50):
+            # a fresh model each time, k moved by a relative 1e-9: a fit rarely evaluates
+            # the same k twice, and the per-k constants are cached (same k: ~2x cheaper)
+            p = params.copy()
+            p[0] *= 1.0 + 1e-9 * (i + 1)
             t0 = time.process_time()
-            Elastica(*params).points(t)
+            Elastica(*p).points(t)
             times.append(time.process_time() - t0)
         _EVAL_CACHE[n] = float(np.median(times))
     return _EVAL_CACHE[n]
