@@ -42,17 +42,33 @@ def arc_through_ends(start, end, alpha):
     return CircularArc.through(start, beta + alpha, 2.0 * alpha / length, length)
 
 
-def _orthogonal_objective(curve, pts, weights, tau0):
-    tau = foot_parameters(curve, pts, tau0, iterations=20)
-    tau[0], tau[-1] = 0.0, 1.0
-    d = curve.points(tau) - pts
-    return 0.5 * float(np.dot(weights, np.einsum("ij,ij->i", d, d)))
+def _through_ends_objective(pts, weights, alpha):
+    """Orthogonal ½Σw·d² of the arc through both end samples with chord angle α, in closed
+    form: the end samples lie on it, every other sample's foot point is on its circle
+    (the line through both ends for α → 0), so d_i = | |x_i − centre| − R |."""
+    A, B = pts[0], pts[-1]
+    chord = B - A
+    c = math.hypot(chord[0], chord[1])
+    beta = math.atan2(chord[1], chord[0])
+    u = np.array([math.cos(beta), math.sin(beta)])
+    rel = pts[1:-1] - A
+    if abs(alpha) < 1e-9:           # the chord's line
+        d = rel[:, 0] * (-u[1]) + rel[:, 1] * u[0]
+    else:
+        radius = c / (2.0 * math.sin(alpha))          # signed: α > 0 turns left
+        start = beta + alpha
+        centre = radius * np.array([-math.sin(start), math.cos(start)])
+        d = np.hypot(rel[:, 0] - centre[0], rel[:, 1] - centre[1]) - abs(radius)
+    return 0.5 * float(np.dot(weights[1:-1], d * d))
 
 
 def best_arc_through_ends(pts, weights, tau0):
-    """The arc through the first and last sample closest to the sample (orthogonal L²)."""
+    """The arc through the first and last sample closest to the sample (orthogonal L²).
+
+    ``tau0`` is not needed (the distances are closed form) and kept for the callers.
+    """
     def f(alpha):
-        return _orthogonal_objective(arc_through_ends(pts[0], pts[-1], alpha), pts, weights, tau0)
+        return _through_ends_objective(pts, weights, alpha)
 
     res = minimize_scalar(f, bounds=(-3.0, 3.0), method="bounded",
                           options={"xatol": 1e-12, "maxiter": 200})

@@ -113,7 +113,8 @@ def _cold(problem, guess, max_eval):
     solved, infeasible = [], []
     best_f = np.inf
     for q in starts:
-        out, _ = reduced_solve(problem, q, max_eval=max_eval, best_f=best_f, red=red)
+        out, _ = reduced_solve(problem, q, max_eval=max_eval, best_f=best_f, red=red,
+                               found=[x for _, x in solved])
         if not np.isfinite(out.f) or abs(out.x[0]) > K_MAX or red.elastica(out.x) is None:
             continue
         if red.n_eq and out.violation > 1e-8:

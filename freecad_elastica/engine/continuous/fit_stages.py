@@ -40,6 +40,8 @@ REDUCED_FTOL = 1e-4
 #: GIVE_UP_RATIO × the best F found so far
 GIVE_UP_AFTER = 5
 GIVE_UP_RATIO = 3.0
+#: ... or when it comes this close (chart coordinates) to a minimum already found
+SAME_MINIMUM = 0.01
 #: the starts are ranked and solved on at most this many samples
 SCREENING_SAMPLES = 2000
 #: absolute floor of F in the normalized frame (distances ~1e-15 of the length)
@@ -156,10 +158,20 @@ def _charted(model, chart):
     return in_z
 
 
-def reduced_solve(problem, q, *, max_eval=REDUCED_EVAL, best_f=np.inf, red=None):
-    """LM on the reduced problem from q (see module doc): (LMOutcome with .x = q, ReducedProblem)."""
+def reduced_solve(problem, q, *, max_eval=REDUCED_EVAL, best_f=np.inf, red=None, found=()):
+    """LM on the reduced problem from q (see module doc): (LMOutcome with .x = q, ReducedProblem).
+
+    Abandoned after ``GIVE_UP_AFTER`` evaluations when F is above ``GIVE_UP_RATIO``·``best_f``,
+    or as soon as it is within ``SAME_MINIMUM`` (in the chart) of a minimum in ``found``.
+    """
     red = red if red is not None else problem.reduced()
     chart = LogChart(q)
+    known = [chart.to_z(m) for m in found if m[2] * q[2] > 0 and (m[0] > 1e-6) == chart.log_k]
+
+    def give_up(f, evaluations, z):
+        if evaluations >= GIVE_UP_AFTER and f > GIVE_UP_RATIO * best_f:
+            return True
+        return evaluations >= 2 and any(np.max(np.abs(z - m)) < SAME_MINIMUM for m in known)
 
     def model(q):
         res = red.residuals(q)
@@ -174,8 +186,7 @@ def reduced_solve(problem, q, *, max_eval=REDUCED_EVAL, best_f=np.inf, red=None)
 
     before = red.evaluations
     out = solve(_charted(model, chart), chart.to_z(np.asarray(q, dtype=float)), max_eval=max_eval, ftol=REDUCED_FTOL,
-                f_abs=F_ABS,
-                give_up=lambda f, ev: ev >= GIVE_UP_AFTER and f > GIVE_UP_RATIO * best_f)
+                f_abs=F_ABS, give_up=give_up)
     out.x = chart.to_q(out.x)
     problem.evaluations += red.evaluations - before
     return out, red
@@ -207,7 +218,7 @@ def _give_up_above(best_f):
     """Abandon a geometric solve 3 evaluations in when it is 2 % above ``best_f``."""
     if not np.isfinite(best_f):
         return None
-    return lambda f, evaluations: evaluations >= 3 and f > 1.02 * best_f
+    return lambda f, evaluations, x: evaluations >= 3 and f > 1.02 * best_f
 
 
 def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL, best_f=np.inf):

@@ -55,8 +55,9 @@ def solve(model, x0, *, max_eval=60, ftol=1e-12, xtol=1e-13, f_abs=0.0, mu0=1e-6
           give_up=None):
     """Minimize ½|r|² s.t. c = 0 from x0 (see module doc).
 
-    ``give_up(f, evaluations)`` → True ends the solve early (a multi-start
-    abandons a start that is clearly worse than another's answer).
+    ``give_up(f, evaluations, x)`` → True ends the solve early (a multi-start
+    abandons a start that is clearly worse than another's answer, or that is
+    arriving at a minimum another start has already found).
     """
     with np.errstate(over="ignore", invalid="ignore"):   # wild trial steps are rejected, not warned
         return _solve(model, x0, max_eval, ftol, xtol, f_abs, mu0, give_up)
@@ -78,7 +79,7 @@ def _solve(model, x0, max_eval, ftol, xtol, f_abs, mu0, give_up):
     message = "evaluation limit (%d) reached" % max_eval
     converged = False
     while evals < max_eval:
-        if give_up is not None and give_up(f, evals):
+        if give_up is not None and give_up(f, evals, x):
             message = "abandoned (worse than another start)"
             break
         if fresh:                              # a new point: factor once, reuse while rejecting
