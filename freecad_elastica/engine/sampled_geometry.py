@@ -112,8 +112,9 @@ class SampledGeometry:
 def _windows(n, m):
     """Index windows (n, w) of 2m + 1 samples, shifted inwards at the ends."""
     w = min(2 * m + 1, n)
-    starts = np.clip(np.arange(n) - m, 0, n - w)
-    return starts[:, None] + np.arange(w)[None, :]
+    starts = np.arange(n) - m
+    np.clip(starts, 0, n - w, out=starts)
+    return starts[:, None] + np.arange(w)
 
 
 def _spd_inverse(A):
@@ -125,8 +126,9 @@ def _spd_inverse(A):
     L = np.linalg.cholesky(A)
     n, p, _ = A.shape
     Linv = np.zeros_like(A)
+    inv_diag = 1.0 / np.diagonal(L, axis1=1, axis2=2)          # (n, p)
     for i in range(p):
-        Linv[:, i, i] = 1.0 / L[:, i, i]
+        Linv[:, i, i] = inv_diag[:, i]
         if i:
             Linv[:, i, :i] = -np.einsum("nk,nkj->nj", L[:, i, :i], Linv[:, :i, :i]) \
                 / L[:, i, i][:, None]
@@ -141,22 +143,32 @@ def _local_fit(c, xy, m, degree=None, weighted=True):
     ``row2`` the Euclidean norm of the smoother row that gives coef₂ (its
     noise gain) and ``resid_var`` the variance of the residual x_i − x̂_i
     for unit white noise, 1 − 2H_ii + Σ_j H_ij² (H the smoother).
+    ``c`` must be nondecreasing (a chord length).
     """
     n = len(c)
     idx = _windows(n, m)
     w = idx.shape[1]
     p = min(DEGREE if degree is None else degree, w - 1)
-    d = c[idx] - c[:, None]
-    h = np.max(np.abs(d), axis=1)
+    d = c[idx]
+    d -= c[:, None]
+    # c is nondecreasing, so the farthest offset is at one end of the window
+    h = np.maximum(-d[:, 0], d[:, -1])
     z = d / h[:, None]
-    V = np.cumprod(np.concatenate([np.ones_like(z)[..., None],
-                                   np.repeat(z[..., None], p, axis=2)], axis=2), axis=2)
+    # Vandermonde rows 1, z, z², … (the same products as a cumulative product)
+    V = np.empty(z.shape + (p + 1,))
+    V[..., 0] = 1.0
+    if p >= 1:
+        V[..., 1] = z
+    for j in range(2, p + 1):
+        np.multiply(V[..., j - 1], z, out=V[..., j])
     if weighted:
         # tricube, widened so the farthest sample still counts
         wt = (1.0 - (np.abs(z) / 1.2) ** 3) ** 3
+        VW = V * wt[..., None]
     else:
-        wt = np.ones_like(z)
-    VW = V * wt[..., None]
+        VW = V.copy()
+    # (VWᵀ stays a strided view: a contiguous copy sends matmul down another BLAS
+    # path, with other rounding)
     VWt = np.transpose(VW, (0, 2, 1))
     ainv = _spd_inverse(VWt @ V)
     coef = ainv @ (VWt @ xy[idx])
@@ -168,11 +180,16 @@ def _local_fit(c, xy, m, degree=None, weighted=True):
     return coef, h, row2, 1.0 - 2.0 * hat + np.sum(rows[:, :, 0] ** 2, axis=1)
 
 
-def _derivatives(coef, h, zeta=None):
-    """First and second derivative (n, 2) in c at offset ``zeta`` (units of h, per row; None: 0)."""
+def _derivatives(coef, h, zeta=None, second=True):
+    """First and second derivative (n, 2) in c at offset ``zeta`` (units of h, per row; None: 0).
+
+    With ``second`` false only the first is formed (the second is None).
+    """
     p = coef.shape[1] - 1
     hh = h[:, None]
     if zeta is None:
+        if not second:
+            return coef[:, 1] / hh, None
         d2 = 2.0 * coef[:, 2] / hh ** 2 if p >= 2 else np.zeros_like(coef[:, 1])
         return coef[:, 1] / hh, d2
     z = np.asarray(zeta, dtype=float)[:, None]
@@ -180,20 +197,27 @@ def _derivatives(coef, h, zeta=None):
     d1 = p * coef[:, p]
     d2 = p * (p - 1) * coef[:, p] if p >= 2 else np.zeros_like(d1)
     for j in range(p - 1, 0, -1):
-        d1 = d1 * z + j * coef[:, j]
-        if j >= 2:
-            d2 = d2 * z + j * (j - 1) * coef[:, j]
-    return d1 / hh, d2 / hh ** 2
+        d1 *= z
+        d1 += j * coef[:, j]
+        if second and j >= 2:
+            d2 *= z
+            d2 += j * (j - 1) * coef[:, j]
+    return d1 / hh, (d2 / hh ** 2 if second else None)
 
 
-def _noise(xy, coef, d1, resid_var):
+def _noise(xy, coef, d1, resid_var, speed=None):
     """Noise std of the positions normal to the curve, from one level's residuals.
 
     Each residual is divided by its standard deviation under unit white
     noise, and the median absolute deviation makes a few outliers harmless.
+    ``speed`` is |d1| when the caller has it.
     """
-    normal = np.stack([-d1[:, 1], d1[:, 0]], axis=1)
-    normal /= np.maximum(np.hypot(*normal.T), 1e-300)[:, None]
+    normal = np.empty(d1.shape)
+    np.negative(d1[:, 1], out=normal[:, 0])
+    normal[:, 1] = d1[:, 0]
+    if speed is None:
+        speed = np.hypot(d1[:, 0], d1[:, 1])
+    normal /= np.maximum(speed, 1e-300)[:, None]
     resid = np.einsum("nk,nk->n", xy - coef[:, 0, :], normal)
     ok = resid_var > 1e-6
     if not ok.any():
@@ -231,12 +255,12 @@ def _level(c, xy, m, noise=None):
     """The fit at half-window m; with ``noise`` None, the noise is estimated from it."""
     coef, h, row2, resid_var = _local_fit(c, xy, m)
     d1, d2 = _derivatives(coef, h)
-    speed = np.hypot(*d1.T)
+    speed = np.hypot(d1[:, 0], d1[:, 1])
     if not np.all(speed > 0):
         raise ElasticaError("the curve has a cusp or a repeated point: its tangent is undefined")
     kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / speed ** 3
     if noise is None:
-        noise = _noise(xy, coef, d1, resid_var)
+        noise = _noise(xy, coef, d1, resid_var, speed)
     # κ noise ≈ (normal noise of x'') / speed², x'' = 2·coef₂/h²
     gain = 2.0 * row2 / h ** 2
     return _Level(m, coef, h, d1, speed, kappa, noise * gain / speed ** 2, noise)
@@ -245,11 +269,17 @@ def _level(c, xy, m, noise=None):
 def _arc_length(c, lv):
     """∫|x'(c)| dc by Simpson on every interval (ends, and midpoint as the mean of both fits)."""
     dc = np.diff(c)
-    fwd, _ = _derivatives(lv.coef[:-1], lv.h[:-1], zeta=0.5 * dc / lv.h[:-1])
-    bwd, _ = _derivatives(lv.coef[1:], lv.h[1:], zeta=-0.5 * dc / lv.h[1:])
-    vmid = 0.5 * (np.hypot(*fwd.T) + np.hypot(*bwd.T))
+    h0, h1 = lv.h[:-1], lv.h[1:]
+    # the forward (from the left sample) and backward fits of every midpoint, in one pass
+    mid, _ = _derivatives(np.concatenate([lv.coef[:-1], lv.coef[1:]]), np.concatenate([h0, h1]),
+                          zeta=np.concatenate([0.5 * dc / h0, -0.5 * dc / h1]), second=False)
+    v = np.hypot(mid[:, 0], mid[:, 1])
+    vmid = 0.5 * (v[:len(dc)] + v[len(dc):])
     ds = dc / 6.0 * (lv.speed[:-1] + 4.0 * vmid + lv.speed[1:])
-    return np.concatenate([[0.0], np.cumsum(ds)])
+    s = np.empty(len(c))
+    s[0] = 0.0
+    np.cumsum(ds, out=s[1:])
+    return s
 
 
 def estimate_geometry(points, *, half_window=None):
@@ -293,7 +323,11 @@ def estimate_geometry(points, *, half_window=None):
     s = _arc_length(c, lv)
     speed, d1 = lv.speed, lv.d1
     tangent = d1 / speed[:, None]
-    theta = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
+    theta = np.arctan2(tangent[:, 1], tangent[:, 0])
+    if np.all(np.abs(np.diff(theta)) < np.pi):
+        theta[1:] += 0.0        # np.unwrap with no step to correct (adds its zero corrections)
+    else:
+        theta = np.unwrap(theta)
     return SampledGeometry(raw=xy, points=lv.coef[:, 0, :].copy(), s=s,
                            weights=trapezoid_weights(s), tangent=tangent, theta=theta,
                            curvature=lv.kappa, noise=noise, half_window=int(lv.m))

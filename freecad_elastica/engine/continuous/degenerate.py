@@ -73,8 +73,15 @@ def _kasa(sample):
 
 
 def _radial_F(centre, radius, sample):
-    rho = np.hypot(*(sample.points - centre).T) - radius
-    return 0.5 * float(np.dot(sample.weights, rho * rho))
+    return _radial(centre, radius, sample)[0]
+
+
+def _radial(centre, radius, sample):
+    """(F, x − c, |x − c|) of the circle (c, r): F = ½ Σ w (|x − c| − r)²."""
+    rel = sample.points - centre
+    dist = np.hypot(rel[:, 0], rel[:, 1])
+    rho = dist - radius
+    return 0.5 * float(np.dot(sample.weights, rho * rho)), rel, dist
 
 
 def _geometric_circle(sample):
@@ -84,18 +91,24 @@ def _geometric_circle(sample):
         return None
     centre, radius = start
     w = np.sqrt(sample.weights)
-    F = _radial_F(centre, radius, sample)
+    F, rel, dist = _radial(centre, radius, sample)
+    J = np.empty((len(dist), 3))
     for _ in range(ARC_STEPS):
-        rel = sample.points - centre
-        dist = np.hypot(*rel.T)
-        J = np.column_stack([-rel / dist[:, None], -np.ones_like(dist)]) * w[:, None]
+        # (the residuals and distances of the accepted circle are those of its F)
+        np.divide(rel, dist[:, None], out=J[:, :2])
+        np.negative(J[:, :2], out=J[:, :2])
+        J[:, 2] = -1.0
+        J *= w[:, None]
         step = np.linalg.lstsq(J, -(dist - radius) * w, rcond=None)[0]
         c2, r2 = centre + step[:2], radius + step[2]
-        F2 = _radial_F(c2, r2, sample) if r2 > 0 else math.inf
+        if r2 > 0:
+            F2, rel2, dist2 = _radial(c2, r2, sample)
+        else:
+            F2 = math.inf
         if not F2 < F:
             break
         gain = F - F2
-        centre, radius, F = c2, r2, F2
+        centre, radius, F, rel, dist = c2, r2, F2, rel2, dist2
         if gain <= 1e-15 * max(F, 1e-300):
             break
     return centre, radius

@@ -63,7 +63,8 @@ import numpy as np
 from .degenerate import arc_from_sample, line_from_sample, detect_degenerate
 from .elastica import Elastica, basic_zeta
 from ..errors import ElasticaError
-from .initializer_phase import counting_amplitudes, phase_by_tangent, s_from_amplitude
+from .initializer_phase import (counting_amplitudes_all, s_from_amplitude, tangent_amplitudes,
+                                tangent_phase)
 from ..inputs import clean_points
 from ..objective import Sample, objective, r4
 from ..sampled_geometry import estimate_geometry
@@ -184,25 +185,42 @@ class InitialGuess:
 
 def _rotate(z, phi):
     c, s = math.cos(phi), math.sin(phi)
-    return np.stack([c * z[:, 0] - s * z[:, 1], s * z[:, 0] + c * z[:, 1]], axis=1)
+    out = np.empty(z.shape)
+    x, y = z[:, 0], z[:, 1]
+    out[:, 0] = c * x - s * y
+    out[:, 1] = s * x + c * y
+    return out
 
 
-def _score(k, s0, ell, S, phi, sample):
-    """Both translations of a (k, s₀, ℓ, S, φ): (3.10), and the similarity least squares."""
+def _score_context(sample):
+    """What every candidate's scoring shares: normalized weights, complex samples, their mean."""
+    w = sample.weights / np.sum(sample.weights)
+    xc = sample.points[:, 0] + 1j * sample.points[:, 1]
+    xm = w @ xc
+    return w, xc, xm, xc - xm
+
+
+def _score(k, s0, ell, S, phi, sample, context=None):
+    """Both translations of a (k, s₀, ℓ, S, φ): (3.10), and the similarity least squares.
+
+    ``context`` is :func:`_score_context` of ``sample`` when the caller has it.
+    (ζ_k is evaluated per start, not for all starts at once: one long
+    evaluation need not give the same bits as several short ones.)
+    """
     z = basic_zeta(s0 + ell * sample.tau, k)
     if not np.all(np.isfinite(z)):
         return []
-    w = sample.weights / np.sum(sample.weights)
+    w, xc, xm, xc_centred = _score_context(sample) if context is None else context
     out = []
     g0 = S * _rotate(z, phi)
     b = w @ (sample.points - g0)                                               # (3.10)
     out.append(("3.10", (k, s0, ell, S, phi, b[0], b[1]), objective(g0 + b, sample)))
     zc = z[:, 0] + 1j * z[:, 1]
-    xc = sample.points[:, 0] + 1j * sample.points[:, 1]
-    zm, xm = w @ zc, w @ xc
-    den = float(w @ np.abs(zc - zm) ** 2)
+    zm = w @ zc
+    zc_centred = zc - zm
+    den = float(w @ np.abs(zc_centred) ** 2)
     if den > 0:
-        a = (w @ (np.conj(zc - zm) * (xc - xm))) / den
+        a = (w @ (np.conj(zc_centred) * xc_centred)) / den
         if abs(a) > 0:
             bb = xm - a * zm
             g = a * zc + bb
@@ -222,13 +240,16 @@ def _phases(geo, aff, k):
     variants = (("count-half", PAPER_HEIGHT * height, None),
                 ("count-half-ends", PAPER_HEIGHT * height, small),
                 ("count-all", small, None))
-    ams = [counting_amplitudes(aff.u, u_min, u_max, k, S, threshold, ends)[:2]
-           for _, threshold, ends in variants]
-    s = s_from_amplitude(np.ravel(ams), k).reshape(-1, 2)      # one F evaluation for all
+    ams = [am[:2] for am in counting_amplitudes_all(
+        aff.u, u_min, u_max, k, S, [(threshold, ends) for _, threshold, ends in variants])]
+    tangent = tangent_amplitudes(geo.theta - phi, u_max - aff.u, k, S, geo.s / geo.length,
+                                 geo.weights)
+    # one F evaluation for the counted ends and the tangent phases together
+    s_all = s_from_amplitude(np.concatenate([np.ravel(ams), tangent[0]]), k)
+    s = s_all[:2 * len(variants)].reshape(-1, 2)
     for (label, _, _), (s0, s1) in zip(variants, s):
         out.append((label, float(s0), float(s1), phi))
-    res = phase_by_tangent(geo.theta - phi, u_max - aff.u, k, S, geo.s / geo.length,
-                           geo.weights, geo.length)
+    res = tangent_phase(tangent, s_all[2 * len(variants):], S, geo.length)
     if res is not None:
         s0, ell = res
         # a k ≥ 1 phase running backwards describes the curve with ℓ < 0 and φ + π
@@ -291,9 +312,16 @@ def initial_guess(points):
     R3 = 0.0
     branches, total, absolute = _branches(aff, geo) if lam_ok else ([], 0.0, 0.0)
     primary = True
+    context = _score_context(sample)
+    backwards = None                # the reversed geometry and its fit, formed once
     for kb, reverse in branches:
-        og = geo.reversed() if reverse else geo
-        oaff = affine_fit(og) if reverse else aff
+        if reverse:
+            if backwards is None:
+                og = geo.reversed()
+                backwards = og, affine_fit(og)
+            og, oaff = backwards
+        else:
+            og, oaff = geo, aff
         if primary:
             lo, hi = oaff.interval(kb, positive=True)
             R3 = _outside_fraction(oaff.u, lo, hi, og.weights)
@@ -308,7 +336,7 @@ def initial_guess(points):
             seen.add(key)
             tag = "%s/%s/%s" % ("inflectional" if kb < 1 else "non-inflectional",
                                 "reversed" if reverse else "forward", label)
-            for how, params, F in _score(kb, s0, s1 - s0, oaff.S, phi, sample):
+            for how, params, F in _score(kb, s0, s1 - s0, oaff.S, phi, sample, context):
                 if np.isfinite(F):
                     scored.append((r4(F, sample.length), tag + "/" + how,
                                    _to_original(params, centre, scale)))

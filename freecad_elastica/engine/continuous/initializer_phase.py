@@ -37,6 +37,7 @@ tests/engine/test_initializer.py):
   cn(s,k) = dn(ks,1/k)), and for k < 1 it is 2·arcsin(k·sn(s,k)).
 """
 
+import functools
 import math
 
 import numpy as np
@@ -103,13 +104,23 @@ def monotone_turns(u, threshold, end_threshold=None):
     of an oscillation and may be low although they are real.
     """
     u = np.asarray(u, dtype=float)
+    return _turns(u.tolist(), _extremum_candidates(u), threshold, end_threshold)
+
+
+def _extremum_candidates(u):
+    """Indices (a list) of the local extrema of u and of both ends."""
     n = len(u)
     d = np.sign(np.diff(u))
     # only local extrema (and the ends) can be turning points; steps of exactly
     # zero (a flat top sampled symmetrically) must not hide an extremum
     moves = np.flatnonzero(d)
     flips = moves[np.flatnonzero(d[moves][1:] != d[moves][:-1])] + 1
-    cand = np.concatenate([[0], flips, [n - 1]])
+    return [0] + flips.tolist() + [n - 1]
+
+
+def _turns(u, cand, threshold, end_threshold):
+    """:func:`monotone_turns` on u as a list of floats and its extremum candidates."""
+    n = len(u)
     direction, hi, lo, ext, first = 0, 0, 0, 0, 0
     turns = []
     for i in cand[1:]:
@@ -124,26 +135,26 @@ def monotone_turns(u, threshold, end_threshold=None):
                 ext, start = (hi, lo) if direction > 0 else (lo, hi)
                 if end_threshold is not None and start > 0 \
                         and abs(u[start] - u[0]) >= end_threshold:
-                    turns.append(int(start))
+                    turns.append(start)
                     first = -direction
         elif direction > 0:
             if v >= u[ext]:
                 ext = i
             elif u[ext] - v >= threshold:
-                turns.append(int(ext))
+                turns.append(ext)
                 direction, ext = -1, i
         else:
             if v <= u[ext]:
                 ext = i
             elif v - u[ext] >= threshold:
-                turns.append(int(ext))
+                turns.append(ext)
                 direction, ext = 1, i
     if first == 0:
         if end_threshold is not None and end_threshold < threshold:
-            return monotone_turns(u, end_threshold)
+            return _turns(u, cand, end_threshold, None)
         first = 1 if u[-1] > u[0] else -1
     elif end_threshold is not None and ext < n - 1 and abs(u[-1] - u[ext]) >= end_threshold:
-        turns.append(int(ext))
+        turns.append(ext)
     return turns, first
 
 
@@ -153,12 +164,26 @@ def counting_amplitudes(u, u_min, u_max, k, S, threshold, end_threshold=None):
     Assumes the orientation with ℓ > 0 (curvature ≥ 0 for k ≥ 1; the caller
     reverses negatively curved non-inflectional input, as the Remark says).
     """
-    turns, first = monotone_turns(u, threshold, end_threshold)
-    n_seg = len(turns) + 1
-    j0 = 0 if first < 0 else -1
-    j1 = j0 + n_seg - 1
-    base = base_amplitude(clipped_delta([u[0], u[-1]], u_min, u_max), k, S)
-    return amplitude_on_segment(j0, base[0], k), amplitude_on_segment(j1, base[1], k), n_seg
+    return counting_amplitudes_all(u, u_min, u_max, k, S, [(threshold, end_threshold)])[0]
+
+
+def counting_amplitudes_all(u, u_min, u_max, k, S, thresholds):
+    """:func:`counting_amplitudes` for every (threshold, end_threshold) of ``thresholds``.
+
+    The extrema of u and the end amplitudes on segment 0 are found once for all.
+    """
+    u = np.asarray(u, dtype=float)
+    values, cand = u.tolist(), _extremum_candidates(u)
+    base = base_amplitude(clipped_delta([values[0], values[-1]], u_min, u_max), k, S)
+    out = []
+    for threshold, end_threshold in thresholds:
+        turns, first = _turns(values, cand, threshold, end_threshold)
+        n_seg = len(turns) + 1
+        j0 = 0 if first < 0 else -1
+        j1 = j0 + n_seg - 1
+        out.append((amplitude_on_segment(j0, base[0], k), amplitude_on_segment(j1, base[1], k),
+                    n_seg))
+    return out
 
 
 def phase_by_counting(u, u_min, u_max, k, S, threshold, end_threshold=None):
@@ -180,11 +205,27 @@ def phase_by_tangent(theta_rel, delta, k, S, tau, weights, length):
     the samples' s, and s₀ is the weighted mean of s_i − ℓτ_i with weights
     w_i·(dam/ds)², which discount samples where s is ill-determined by the
     angle (the nearly straight tails of k ≈ 1, where dam/ds → 0).
+
+    (:func:`tangent_amplitudes` and :func:`tangent_phase` are its two
+    halves, for a caller that evaluates F for several amplitudes at once.)
     """
+    prep = tangent_amplitudes(theta_rel, delta, k, S, tau, weights)
+    return tangent_phase(prep, s_from_amplitude(prep[0], k), S, length)
+
+
+@functools.lru_cache(maxsize=32)
+def _tangent_pick(n):
+    pick = np.unique(np.linspace(0, n - 1, TANGENT_SAMPLES).round().astype(int))
+    pick.flags.writeable = False
+    return pick
+
+
+def tangent_amplitudes(theta_rel, delta, k, S, tau, weights):
+    """First half of :func:`phase_by_tangent`: (am, rate², τ, weights) of the samples used."""
     theta_rel = np.asarray(theta_rel, dtype=float)
     if len(theta_rel) > TANGENT_SAMPLES:
         # a mean over a few hundred samples is as good, and F costs per sample
-        pick = np.unique(np.linspace(0, len(theta_rel) - 1, TANGENT_SAMPLES).round().astype(int))
+        pick = _tangent_pick(len(theta_rel))
         theta_rel, delta, tau = theta_rel[pick], np.asarray(delta)[pick], np.asarray(tau)[pick]
         weights = trapezoid_weights(tau)
     if k < 1.0:
@@ -197,7 +238,12 @@ def phase_by_tangent(theta_rel, delta, k, S, tau, weights, length):
     else:
         am = 0.5 * theta_rel
         rate2 = k * k - np.sin(am) ** 2
-    s = s_from_amplitude(am, k)
+    return am, rate2, tau, weights
+
+
+def tangent_phase(prep, s, S, length):
+    """Second half of :func:`phase_by_tangent`: (s₀, ℓ) from ``s`` = F(am), or None."""
+    _, rate2, tau, weights = prep
     good = np.isfinite(s)
     if np.count_nonzero(good) < 2:
         return None
