@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Install what is needed (tools/setup.sh), then run every test: the engine and headless
-# FreeCAD suites with pytest under /usr/bin/python3, and the GUI test under xvfb-run.
+# FreeCAD suites with pytest under /usr/bin/python3 (the engine suite on both cores with
+# pytest-xdist), and the GUI test under xvfb-run.
 # Fails when any suite fails or when pytest collects no test (exit code 5).
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -19,7 +20,7 @@ run_pytest() {  # name, pytest arguments...
   [ $rc -eq 0 ] || { echo "$name: FAILED (exit $rc)"; status=1; }
 }
 
-run_pytest "engine tests" tests/engine
+run_pytest "engine tests" -n 2 --durations=25 tests/engine   # pytest-xdist: both cores
 run_pytest "headless FreeCAD tests" tests/freecad
 echo "=== GUI tests (FreeCAD under xvfb-run)"
 sh tests/freecad/gui/run.sh || { echo "GUI tests: FAILED"; status=1; }
