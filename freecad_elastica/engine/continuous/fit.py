@@ -208,10 +208,13 @@ def _warm(problem, start, max_eval):
 def _check_max_iter(max_iter):
     if max_iter is None:
         return None
-    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer, float)):
-        raise ElasticaError("max_iter must be a positive whole number or None, got %r"
-                            % (max_iter,))
-    if not (np.isfinite(max_iter) and max_iter == int(max_iter) and 1 <= max_iter <= MAX_EVAL_LIMIT):
+    ok = False
+    if not isinstance(max_iter, bool) and isinstance(max_iter, (int, np.integer, float, np.floating)):
+        try:
+            ok = float(max_iter).is_integer() and 1 <= max_iter <= MAX_EVAL_LIMIT
+        except (OverflowError, ValueError):      # an int too large for a float, NaN
+            ok = False
+    if not ok:
         raise ElasticaError("max_iter must be a whole number from 1 to %d (or None), got %r"
                             % (MAX_EVAL_LIMIT, max_iter))
     return int(max_iter)
