@@ -37,12 +37,13 @@ Accuracy (tests/engine/test_elliptic.py and ``bench/elliptic_bench.py
 --accuracy``, against mpmath at 25 digits): within one period a few 1e-15
 absolute for every k tried, including k = 1 ± 1e-12 and 1 ± 1e-8; out to 50
 periods the error grows to a few 1e-13, the rounding of u itself (one ulp of
-u = 3000 is 4.5e-13).  ∂ζ/∂k near k = 1: about 1e-15 relative; the
-closed-form ∂/∂k of sn, cn, dn (|u| < 10, k = 0.1 ... 5): at most 8e-15
-relative (1.2e-14 at k = 5, as before).  For large k the E formula of
-Appendix A cancels: its two terms are about k²u while E is
-about u, so E (and ζ_x) lose about log10(2k²) digits — measured relative
-errors 2e-14 at k = 5, 4e-13 at k = 20, 1.5e-12 at k = 50.
+u = 3000 is 4.5e-13).  ∂ζ/∂k near k = 1: about 1e-15 relative; ∂/∂k of sn,
+cn, dn for |u| < 10 (relative to max(1, |∂/∂k|)): below 2e-15 for
+k = 0.1 ... 0.7 and near 0, at most 1.5e-14 elsewhere (k = 0.95, 1.3, 5).
+E(u, k) for k > √2 is formed as u + k·(E - x)(ku, 1/k), E - x carried up the
+Gauss chain without cancellation; the textbook kE(ku, 1/k) + u(1 - k²) loses
+about log10(2k²) digits (2e-14 at k = 5, 1.5e-12 at k = 50), this form stays
+below 1e-15 relative (7e-15 at k = 1000).
 
 The amplitude for k > 1 follows the contract's convention
 am(u, k) := am(ku, 1/k), the continuous angle φ with k·sn(u,k) = sin φ and
@@ -92,16 +93,16 @@ def _parity(j):
 CLOSED_LO, CLOSED_MID, CLOSED_HI = 0.1, 0.9, 1.1
 
 #: Everything about one modulus that does not depend on u (:func:`_plan`):
-#: the chain; j = rint(u·inv_period) (None: no reduction); the bottom
-#: argument y = scale·(arg·u - j·period) (``ys`` = scale·arg; real 0-d arrays);
+#: the chain; ``reduce``: j = rint(arg·u/period) (false at k = 1: no period);
+#: the bottom argument y = scale·(arg·u - j·period) (``ys`` = scale·arg; 0-d arrays);
 #: ``coef`` combines the chain's rows and j into E; ``closed``: None, or
-#: where the closed forms give ∂/∂k, (the like combination for A = E - k'²u,
-#: and the constant matrices of :func:`_closed_dk`), for a dual plan what
-#: :func:`fill_rows` needs for ∂x/∂k; ``swap``: the chain's cn
+#: where the closed forms give ∂/∂k the like combination (a list) for
+#: A = E - k'²u, for a dual plan what :func:`fill_rows` needs for ∂x/∂k;
+#: ``swap``: the chain's cn
 #: is dn (k > √2); ``flip_d``: the reduction flips sn, dn instead of sn, cn
 #: (1 < k <= √2).
 Plan = collections.namedtuple(
-    "Plan", "chain inv_period arg period scale ys coef closed swap flip_d")
+    "Plan", "chain reduce arg period scale ys coef closed swap flip_d")
 
 
 def _periods(k):
@@ -153,13 +154,14 @@ def _plan(k, dual=False):
         period, e_period = complex(period, STEP * dperiod), complex(e_period, STEP * de_period)
     arg, swap, flip_d = 1.0, False, False
     if k <= 1.0:
-        chain = descend_chain(kc) if k < BAND_LO else ascend_chain(kc)
+        with_a = True if CLOSED_LO <= k and not dual else None     # A for the closed forms
+        chain = descend_chain(kc, 1.0, with_a) if k < BAND_LO else ascend_chain(kc)
     elif k <= BAND_HI:
         flip_d = True
         chain = ascend_chain(kc)
     else:
         arg, swap = kc, True
-        chain = descend_chain(1.0 / kc, 1.0 / kc)     # sn(u, k) = sn(ku, 1/k)/k
+        chain = descend_chain(1.0 / kc, 1.0 / kc, False)   # sn(u, k) = sn(ku, 1/k)/k
     scale = chain.scale
     coef = [e_period] + chain.coef                  # rows j, y, ...: E
     closed = CLOSED_LO <= k <= CLOSED_MID or k >= CLOSED_HI
@@ -181,18 +183,19 @@ def _plan(k, dual=False):
         # ∂x/∂k = -j·∂period/∂k and the rows cn dn, sn cn, sn dn, dn² of
         # :func:`fill_rows` become ∂/∂x of sn, dn, cn, E with these factors
         closed = (np.asarray(-dperiod), np.array(((1.0,), (-k * k,), (-1.0,), (1.0,))))
-    elif coef_a is None:
-        closed = None
     else:
-        m1 = (1.0 - k) * (1.0 + k)
-        f, g = k / m1, 1.0 / (k * m1)
-        closed = (np.array(coef_a), np.array(((k * k * g, -g), (-k * k * g, g))),
-                  np.array((-f, f)), np.array((-1.0, -k)))
-    inv_period = (k / period.real if swap else 1.0 / period.real) if k != 1.0 else None
-    return Plan(chain, None if inv_period is None else np.asarray(inv_period),
-                np.asarray(k if swap else 1.0), np.asarray(period.real), np.asarray(scale),
-                np.asarray(scale * arg), np.array(coef, complex if dual else float),
-                closed, swap, flip_d)
+        closed = coef_a                             # arrays only when asked (:func:`_closed`)
+    return Plan(chain, k != 1.0, np.asarray(k if swap else 1.0), np.asarray(period.real),
+                np.asarray(scale), np.asarray(scale * arg),
+                np.array(coef, complex if dual else float), closed, swap, flip_d)
+
+
+@functools.lru_cache(maxsize=256)
+def _closed(k):
+    """What :func:`_closed_dk` needs for one k of the closed range: the
+    combination for A as an array, k, k/k'² and 1/(k k'²)."""
+    m1 = (1.0 - k) * (1.0 + k)
+    return np.array(_plan(k).closed), k, k / m1, 1.0 / (k * m1)
 
 
 def _run(plan, u, out, work=None):
@@ -205,7 +208,7 @@ def _run(plan, u, out, work=None):
     caller adds ∂x/∂k; carried through the chain, its -j·∂period/∂k, huge
     next to k = 1, would cancel between c and d).
     """
-    chain, inv_period, arg, period, scale, ys, coef, _, swap, flip_d = plan
+    chain, reduce, arg, period, scale, ys, coef, _, swap, flip_d = plan
     n = u.shape[0]
     dual = out.dtype.kind == "c"
     if work is None:
@@ -213,9 +216,12 @@ def _run(plan, u, out, work=None):
     y = work[1]
     sig = None
     shifted = False
-    if inv_period is not None:
+    if reduce:
+        x = u
+        if swap:                            # the argument ku of Appendix A
+            x = np.multiply(u, arg, out=np.empty(n) if dual else y)
         j = np.empty(n) if dual else work[0]
-        np.multiply(u, inv_period, out=j)
+        np.divide(x, period, out=j)
         np.rint(j, out=j)
         shifted = bool(_dot(j, j))          # j is integral: any j != 0 (or nan)
     else:
@@ -224,13 +230,8 @@ def _run(plan, u, out, work=None):
     if not shifted:
         np.multiply(u, ys, out=y)
     else:
-        # x = u - j·period first (exact for |j| = 1), then scaled: as accurate as u
-        x = np.empty(n) if dual else y
-        if swap:
-            np.multiply(u, arg, out=x)
-            x -= j * period
-        else:
-            np.subtract(u, j * period, out=x)
+        # x - j·period first (exact for |j| = 1), then scaled: as accurate as u
+        x = np.subtract(x, j * period, out=np.empty(n) if dual else y)
         np.multiply(x, scale, out=y)
         # (-1)^j: cos(πj) is exactly ±1 for |j| < 2^26 (checked), and within
         # (1e-16·j)² of it beyond, far below the error of x itself there
@@ -260,25 +261,32 @@ def _closed_dk(u, closed, work, vals, out):
     The identities continue analytically to k > 1 (k'² < 0).  ``vals`` are
     the rows (sn, dn, cn, E); A comes from the chain's rows in ``work``
     (for k > √2 as k·E(ku, 1/k), elsewhere carried up without cancellation
-    where E - k'²u would cancel); ``closed`` is the plan's; the derivatives go
-    into the rows of ``out`` in the same order.
+    where E - k'²u would cancel); ``closed`` is :func:`_closed`'s; the
+    derivatives go into the rows of ``out`` in the same order.
     """
-    coef_a, p_matrix, f_vector, e_vector = closed
+    coef_a, k, f, g = closed
     a = _dot(coef_a, work[:coef_a.shape[0]])
     sn, dn, cn, _ = vals
-    rows = np.empty((6, u.shape[0]))
-    np.multiply(sn, cn, out=rows[0])
-    np.multiply(dn, a, out=rows[1])
-    np.multiply(sn, dn, out=rows[2])
-    np.multiply(cn, a, out=rows[3])
-    p = _dot(p_matrix, rows[0:2])                   # ∂φ/∂k and its negative
-    np.multiply(cn, p[0], out=out[0])
-    np.multiply(sn, p[1], out=out[2])
-    fx = _dot(f_vector, rows[2:4])                  # -(k/k'²)(sn dn - cn A)
-    np.multiply(sn, fx, out=out[1])
-    np.multiply(cn, fx, out=rows[4])
-    rows[5] = u
-    _dot(e_vector, rows[4:6], out[3])               # -(cn·fx) - k·u
+    # the arithmetic of the formulas above, operation for operation
+    sc = sn * cn
+    p = sc * (k * k)
+    t = dn * a
+    p -= t
+    p *= g                                          # ∂φ/∂k
+    ca = cn * a
+    np.multiply(cn, p, out=out[0])
+    np.negative(p, out=p)
+    np.multiply(sn, p, out=out[2])
+    np.multiply(sn, dn, out=t)
+    t -= ca
+    t *= sn
+    np.multiply(t, -f, out=out[1])
+    np.multiply(sc, dn, out=t)
+    ca *= cn
+    t -= ca
+    t *= f
+    np.multiply(u, k, out=ca)
+    np.subtract(t, ca, out=out[3])
 
 
 def _dk_at_one(u, vals, out):
@@ -326,7 +334,7 @@ def fill_rows(u, k, vals, derivs=None):
         if k == 1.0:
             _dk_at_one(u, vals, derivs)
         else:
-            _closed_dk(u, plan.closed, work, vals, derivs)
+            _closed_dk(u, _closed(k), work, vals, derivs)
         return j
     dual = _plan(k, True)
     z = np.empty((4, u.shape[0]), complex)

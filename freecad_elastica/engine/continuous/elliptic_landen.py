@@ -34,14 +34,19 @@ How it is computed (the cost is numpy's per-call overhead, so the point is
 few array operations).  Everything that depends on k alone is formed once in
 plain Python by :func:`descend_chain` / :func:`ascend_chain` (cached per k by
 :mod:`.elliptic`): the moduli, and scale factors that let each level run on
-*rescaled* variables.  Descending, sn = λ·s̃ and P = c·d with λ chosen
-so that a level is w = 1/(1 + q'·s̃²), s̃ <- s̃·w, P <- P·w·(2w - 1) with one
-scalar q' per level (dn = 2w - 1 at the top); ascending, sn = σ·s̃,
-cn = γ·c̃, dn = δ·d̃ and a level is s̃ <- s̃c̃/d̃, c̃, d̃ <- d̃ ∓ p̃/d̃.  E is
-linear in rows formed on the way up (one product per level), so it is a single
-matrix-vector product at the end; the first-order terms at the bottom are one
-small matrix product too.  The formulas are those above; only where the
-scalars sit differs, so values agree with a direct evaluation to rounding.
+*rescaled* variables.  Descending, sn = λ·s̃ and c·d = μ·P; a level is
+w = 1/(q'·s̃² + ½) (= 2/(1 + k₁sn²)), s̃ <- s̃·w, P <- P·w·(w - 1) with one
+scalar q' = k₁λ²/2, λ gaining (1 + k₁)/2 and μ a factor ½ per level; the
+bottom values are divided by the bottom λ, μ chosen so that at the top
+sn = s̃, cn = P·w and dn = w - 1 need no scaling.  Ascending, sn = σ·s̃,
+cn = γ·c̃, dn = δ·d̃ and a level is s̃ <- s̃c̃/d̃, c̃, d̃ <- d̃ ∓ p̃/d̃, with σ = δ = 1
+at the top.  E is linear in rows formed on the way up (one product per
+level), so it is a single matrix-vector product at the end; the first-order
+terms at the bottom are one small matrix product too.  The sign (-1)^j of a
+period reduction flips s̃ and P at the bottom of the Gauss chain, which flips
+sn and cn at the top and leaves dn and E.  The formulas are those above;
+only where the scalars sit differs, so values agree with a direct evaluation
+to rounding.
 
 :func:`climb` runs on float64 rows, or on complex128 rows for a chain built
 from the complex modulus k + iε: every step is analytic, so the imaginary
@@ -67,7 +72,7 @@ BAND_HI = math.sqrt(2.0)
 SECH_MIN = 1e-200
 
 #: A chain for :func:`climb`.  ``levels``: one scalar per level, bottom first
-#: (q'/2 descending, p̃ ascending); ``matrix``: the first-order terms at the
+#: (q' descending, p̃ ascending); ``matrix``: the first-order terms at the
 #: bottom, applied to five rows; ``scale`` = y/x, the bottom argument over the
 #: reduced one; ``tops``: (γ,) ascending (cn = γc̃ at the top); ``coef``: E at the
 #: top as a combination of rows 1 .. n_e - 1 of the work array (y, ...);
@@ -83,7 +88,7 @@ def _sqrt(x):
     return cmath.sqrt(x) if isinstance(x, complex) else math.sqrt(x)
 
 
-def descend_chain(k, s_factor=1.0):
+def descend_chain(k, s_factor=1.0, with_a=None):
     """Gauss's chain for :func:`climb`, for one modulus 0 <= k < 1/√2 (float or complex).
 
     Rows of the work array: [j, y, T_1 .. T_L, w0, then five bottom rows]
@@ -91,6 +96,7 @@ def descend_chain(k, s_factor=1.0):
     a level is s̃ <- s̃·w, P <- P·w·(w - 1), where sn = λs̃ and c·d = μP with
     λ gaining (1 + q)/2 and μ a factor 1/2 per level; the bottom values are
     scaled so that the top s̃ and P·w are ``s_factor``·sn and cn themselves.
+    ``with_a``: also ``coef_a`` (True) or ``coef_d`` (False), else neither.
     """
     moduli = []
     kn = k
@@ -129,9 +135,11 @@ def descend_chain(k, s_factor=1.0):
     else:           # no level: sn, cn and dn - 1 = -2h sy² directly
         matrix = [[s_factor, -h * s_factor, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, h, 0.0],
                   [0.0, 0.0, 0.0, 0.0, -2.0 * h]]
-    rows = lambda first: [first] + c_t + [c_w]    # noqa: E731
-    return Chain(True, _scalars(levels), _array(matrix, k), scale, None,
-                 rows(e_y), rows(a_y), rows(d_y), 3 + len(moduli), False)
+    rows = [e_y] + c_t + [c_w]
+    extra = None if with_a is None else [a_y if with_a else d_y] + c_t + [c_w]
+    return Chain(True, _scalars(levels), _array(matrix, k), scale, None, rows,
+                 extra if with_a else None, extra if with_a is False else None,
+                 3 + len(moduli), False)
 
 
 def ascend_chain(k):
