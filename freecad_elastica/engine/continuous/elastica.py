@@ -395,8 +395,14 @@ class Elastica:
         rows[14] = t
         c, sn, S, k = math.cos(self.phi), math.sin(self.phi), self.S, self.k
         weights = np.array((S * c, S * sn, c, sn, k * S * c, k * S * sn, k * c, k * sn, 1.0))
-        return _dot(rows[2:15].T, _dot(weights, _JACOBIAN_BASIS).reshape(13, 14)).reshape(
-            t.shape[0], 2, 7)
+        basis = _dot(weights, _JACOBIAN_BASIS).reshape(13, 14)
+        n = t.shape[0]
+        if n <= 2048:
+            return _dot(rows[2:15].T, basis).reshape(n, 2, 7)
+        jac = np.empty((n, 14))              # long arrays in slices (BLAS is slow on them)
+        for a in range(0, n, 2048):
+            _dot(rows[2:15, a:a + 2048].T, basis, jac[a:a + 2048])
+        return jac.reshape(n, 2, 7)
 
     def _jacobian_generic(self, t):
         """:meth:`jacobian` from the basic-curve methods (CircularArc's)."""

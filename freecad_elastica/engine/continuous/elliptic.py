@@ -38,8 +38,9 @@ Accuracy (tests/engine/test_elliptic.py and ``bench/elliptic_bench.py
 absolute for every k tried, including k = 1 ± 1e-12 and 1 ± 1e-8; out to 50
 periods the error grows to a few 1e-13, the rounding of u itself (one ulp of
 u = 3000 is 4.5e-13).  ∂ζ/∂k near k = 1: about 1e-15 relative; ∂/∂k of sn,
-cn, dn for |u| < 10 (relative to max(1, |∂/∂k|)): below 2e-15 for
-k = 0.1 ... 0.7 and near 0, at most 1.5e-14 elsewhere (k = 0.95, 1.3, 5).
+cn, dn for |u| < 10 (relative to max(1, |∂/∂k|)): below 2.5e-15 for
+k <= 0.7 (A carried up the Gauss chain), at most 2.1e-14 elsewhere (at
+k = 1.3, as before; 1.3e-14 at k = 5).
 E(u, k) for k > √2 is formed as u + k·(E - x)(ku, 1/k), E - x carried up the
 Gauss chain without cancellation; the textbook kE(ku, 1/k) + u(1 - k²) loses
 about log10(2k²) digits (2e-14 at k = 5, 1.5e-12 at k = 50), this form stays
@@ -55,6 +56,7 @@ tangent angle of the basic elastica, θ = 2 am(ks, 1/k).
 import collections
 import functools
 import math
+import threading
 
 import numpy as np
 import scipy.special as sps
@@ -94,13 +96,12 @@ CLOSED_LO, CLOSED_MID, CLOSED_HI = 0.1, 0.9, 1.1
 
 #: Everything about one modulus that does not depend on u (:func:`_plan`):
 #: the chain; ``reduce``: j = rint(arg·u/period) (false at k = 1: no period);
-#: the bottom argument y = scale·(arg·u - j·period) (``ys`` = scale·arg; 0-d arrays);
-#: ``coef`` combines the chain's rows and j into E; ``closed``: None, or
-#: where the closed forms give ∂/∂k the like combination (a list) for
+#: the bottom argument y = scale·(arg·u - j·period) (``ys`` = scale·arg; 0-d
+#: arrays); ``coef`` combines the chain's rows and j into E; ``closed``: None,
+#: or where the closed forms give ∂/∂k the like combination (a list) for
 #: A = E - k'²u, for a dual plan what :func:`fill_rows` needs for ∂x/∂k;
-#: ``swap``: the chain's cn
-#: is dn (k > √2); ``flip_d``: the reduction flips sn, dn instead of sn, cn
-#: (1 < k <= √2).
+#: ``swap``: the chain's cn is dn (k > √2); ``flip_d``: the reduction flips
+#: sn, dn instead of sn, cn (1 < k <= √2).
 Plan = collections.namedtuple(
     "Plan", "chain reduce arg period scale ys coef closed swap flip_d")
 
@@ -198,6 +199,28 @@ def _closed(k):
     return np.array(_plan(k).closed), k, k / m1, 1.0 / (k * m1)
 
 
+#: work arrays of at least this many bytes are kept per thread and reused:
+#: freed and allocated anew at every call, glibc hands such blocks back to the
+#: system and the next call pays a page fault per 4 KB (more than the
+#: arithmetic at n ~ 10^4); none is kept above the upper bound
+_KEEP_MIN, _KEEP_MAX = 1 << 18, 1 << 26
+_kept = threading.local()
+
+
+def _scratch(role, shape, dtype=float):
+    """An array for use inside one call only (never returned to a caller)."""
+    dtype = np.dtype(dtype)
+    size = dtype.itemsize * shape[0] * shape[1]
+    if not _KEEP_MIN <= size <= _KEEP_MAX:
+        return np.empty(shape, dtype)
+    key = (role, dtype.char)
+    a = _kept.__dict__.get(key)
+    if a is None or a.shape != shape:
+        a = np.empty(shape, dtype)
+        _kept.__dict__[key] = a
+    return a
+
+
 def _run(plan, u, out, work=None):
     """Rows out = (sn, dn, cn, E) at u through ``plan``; returns (turns, shifted).
 
@@ -212,7 +235,7 @@ def _run(plan, u, out, work=None):
     n = u.shape[0]
     dual = out.dtype.kind == "c"
     if work is None:
-        work = np.empty((8 + len(chain.levels), n), out.dtype)
+        work = _scratch("work", (8 + len(chain.levels), n), out.dtype)
     y = work[1]
     sig = None
     shifted = False
@@ -244,6 +267,8 @@ def _run(plan, u, out, work=None):
     else:
         climb(chain, work, out[0], out[2], out[1], sig, flip_d)
     _dot(coef, work[:chain.n_e], out[3])
+    if not dual and _KEEP_MIN <= work.nbytes <= _KEEP_MAX:
+        j = j.copy()                        # the kept work array is not handed out
     return j, shifted
 
 
@@ -309,6 +334,11 @@ def _dk_at_one(u, vals, out):
     out[3] *= 0.5                          # -(u(1 + tanh²) - tanh)/2
 
 
+#: arguments per pass through the chain (longer arrays go in slices), fewer
+#: for the complex step, whose rows take twice the room
+_CHUNK, _CHUNK_DUAL = 4096, 2048
+
+
 def fill_rows(u, k, vals, derivs=None):
     """sn, dn, cn, E(u, k) into the rows of ``vals`` (4, n) for one float k >= 0.
 
@@ -317,6 +347,16 @@ def fill_rows(u, k, vals, derivs=None):
     complex step through the chain (values then from the same complex pass).
     Returns the period count.  Internal interface shared with :mod:`.elastica`.
     """
+    n = u.shape[0]
+    chunk = _CHUNK if derivs is None or k == 1.0 or _plan(k).closed is not None else _CHUNK_DUAL
+    if n > chunk and k != 0.0:
+        # long arrays in slices: the work rows of one slice stay in cache
+        turns = np.empty(n)
+        for a in range(0, n, chunk):
+            b = a + chunk
+            turns[a:b] = fill_rows(u[a:b], k, vals[:, a:b],
+                                   None if derivs is None else derivs[:, a:b])
+        return turns
     if k == 0.0:
         np.sin(u, out=vals[0])
         vals[1].fill(1.0)
@@ -329,7 +369,7 @@ def fill_rows(u, k, vals, derivs=None):
     if derivs is None:
         return _run(plan, u, vals)[0]
     if k == 1.0 or plan.closed is not None:
-        work = np.empty((8 + len(plan.chain.levels), u.shape[0]))
+        work = _scratch("work", (8 + len(plan.chain.levels), u.shape[0]))
         j = _run(plan, u, vals, work)[0]
         if k == 1.0:
             _dk_at_one(u, vals, derivs)
@@ -337,14 +377,14 @@ def fill_rows(u, k, vals, derivs=None):
             _closed_dk(u, _closed(k), work, vals, derivs)
         return j
     dual = _plan(k, True)
-    z = np.empty((4, u.shape[0]), complex)
+    z = _scratch("dual", (4, u.shape[0]), complex)
     j, shifted = _run(dual, u, z)
     vals[...] = z.real
     np.multiply(z.imag, 1.0 / STEP, out=derivs)
     if shifted:         # the reduced argument moves with k: ∂x/∂k = -j·∂period/∂k
         sn, dn, cn, _ = vals
         minus_dperiod, factors = dual.closed
-        rows = np.empty((4, u.shape[0]))
+        rows = _scratch("dx", (4, u.shape[0]))
         np.multiply(cn, dn, out=rows[0])       # ∂sn/∂x = cn dn
         np.multiply(sn, cn, out=rows[1])       # ∂dn/∂x = -k² sn cn
         np.multiply(sn, dn, out=rows[2])       # ∂cn/∂x = -sn dn
