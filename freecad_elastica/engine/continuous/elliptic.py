@@ -213,11 +213,13 @@ def _scratch(role, shape, dtype=float):
     size = dtype.itemsize * shape[0] * shape[1]
     if not _KEEP_MIN <= size <= _KEEP_MAX:
         return np.empty(shape, dtype)
-    key = (role, dtype.char)
-    a = _kept.__dict__.get(key)
-    if a is None or a.shape != shape:
-        a = np.empty(shape, dtype)
-        _kept.__dict__[key] = a
+    kept = _kept.__dict__
+    key = (role, dtype.char, shape)
+    a = kept.get(key)
+    if a is None:
+        if len(kept) >= 8:                  # a few shapes at a time (slices, n of a fit)
+            kept.clear()
+        a = kept[key] = np.empty(shape, dtype)
     return a
 
 
