@@ -240,6 +240,18 @@ def _limits_hold(task, pieces):
     return all(all(blade.check(p, task.limits).values()) for p in pieces)
 
 
+def _loop_end(i, j, n):
+    """j moved on by whole loops of a closed curve (n samples) until it lies after i.
+
+    A closed chain may wrap at the sample index n anywhere, not only at its
+    first piece: (259, 299) followed by (0, 20) merge into (259, 320).  On an
+    open curve j > i already holds.
+    """
+    while j <= i:
+        j += n
+    return j
+
+
 def merge_pass(task, fitter, found):
     """``found`` with joins removed while the chain, fitted again, stays within everything.
 
@@ -263,10 +275,10 @@ def merge_pass(task, fitter, found):
         pairs.sort(key=lambda a: (cands[(a + 1) % m].j - cands[a].i) % (10 * fitter.n))
         for a in pairs:
             if a == m - 1:  # over the seam: the chain then runs from the old second piece
-                merged = fitter(cands[-1].i, cands[0].j + fitter.n)
+                merged = fitter(cands[-1].i, _loop_end(cands[-1].i, cands[0].j, fitter.n))
                 trial_cands = cands[1:-1] + [merged]
             else:
-                merged = fitter(cands[a].i, cands[a + 1].j)
+                merged = fitter(cands[a].i, _loop_end(cands[a].i, cands[a + 1].j, fitter.n))
                 trial_cands = cands[:a] + [merged] + cands[a + 2:]
             if merged.elastica is None or merged.deviation > MERGE_SLACK * task.tol:
                 continue  # far outside even with held ends: not worth a joint fit
