@@ -1,36 +1,28 @@
-"""Cost of one model evaluation and of the elliptic core, against SciPy in the same run.
+"""Speed of the elliptic core and the basic elastica, against SciPy in the same run.
 
-Run:  /usr/bin/python3 bench/elliptic_bench.py [n_points ...]   (default 200 1000 10000)
+Run:  /usr/bin/python3 bench/elliptic_bench.py [n_points ...]   (default 200 1000)
 
-Prints, for several moduli k (0, below 1, near 1, above 1) and each n, the
-median CPU time in microseconds of one call (repeated medians of batches; the
-machine may be shared, so compare the columns of one run), with
-t = linspace(0, 1, n) and s = s0 + ℓt = -6 + 12t (several periods for most k):
-  model      Elastica(k, s0, ℓ, S, φ, x0, y0) built afresh, then .points(t):
-             one model evaluation as a fit does it
+Prints, for several moduli k (below 1, near 1, above 1) and each n, the median
+CPU time in microseconds of one call on n points of s in [-4, 4]:
+  scipy      scipy.special.ellipj(s, k²) followed by ellipeinc(am, k²), the
+             values evaluate() returns (baseline; k < 1 only, and known to be
+             inaccurate near m = 1 — see NOTES.md)
   evaluate   elliptic.evaluate(s, k): sn, cn, dn, E and the period count
   eval+dk    elliptic.evaluate(s, k, want_dk=True): also the four ∂/∂k
+  ratio      evaluate / scipy
+  partials   elastica.basic_zeta_partials(s, k)  (ζ, ∂ζ/∂s, ∂ζ/∂k)
   jacobian   Elastica(...).jacobian(t), the (n, 2, 7) array, new curve each call
-  frame      points, velocity and curvature of one new curve
-             (.points, .velocity, .curvature in turn, one Jacobi evaluation)
-  scipy      scipy.special.ellipj(s, k²) followed by ellipeinc(am, k²), the
-             values evaluate() returns (k < 1 only, and known to be inaccurate
-             near m = 1 — see NOTES.md)
-  ratio      evaluate / scipy and model / scipy
-The moduli are fixed for a whole timing batch, as in a fit, which evaluates
-the same k for points, Jacobian and constraints; the last column times the
-model evaluation with a new k at every call (the per-k setup included).
 
 With ``--accuracy`` it prints instead the largest errors near k = 1 against
 mpmath (25 digits): sn, cn, dn, E on 200 arguments out to 50 periods, and
 ∂ζ/∂k (relative to max(1, |∂ζ/∂k|)) at 6 arguments in [-5, 5].
 """
 
-import itertools
 import os
 import statistics
 import sys
 import time
+import timeit
 
 import numpy as np
 import scipy.special as sps
@@ -40,18 +32,10 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from freecad_elastica.engine.continuous import elliptic  # noqa: E402
 from freecad_elastica.engine.continuous.elastica import Elastica, basic_zeta_partials  # noqa: E402
 
-KS = (0.0, 0.3, 0.7, 0.95, 0.999, 1.0, 1.001, 1.05, 1.5, 3.0, 10.0)
 
-
-def median_us(func, n):
-    """Median CPU µs per call over 9 batches of 200 calls (fewer for large n)."""
-    number = max(4, int(4e4 / max(n, 200)))
-    times = []
-    for _ in range(9):
-        start = time.process_time()     # CPU time: less sensitive to other jobs
-        for _ in range(number):
-            func()
-        times.append(time.process_time() - start)
+def median_us(func, number=200, repeat=7):
+    # CPU time of this process: less sensitive than wall time to other jobs
+    times = timeit.repeat(func, number=number, repeat=repeat, timer=time.process_time)
     return 1e6 * statistics.median(times) / number
 
 
@@ -97,43 +81,30 @@ def scipy_values(s, k):
     return sn, cn, dn, sps.ellipeinc(am, m)
 
 
-def frame(k, t):
-    curve = Elastica(k, -6.0, 12.0, 1.3, 0.3, 0.5, -0.2)
-    return curve.points(t), curve.velocity(t), curve.curvature(t)
-
-
 def main():
     if "--accuracy" in sys.argv:
         accuracy()
         return
-    sizes = [int(a) for a in sys.argv[1:]] or [200, 1000, 10000]
-    head = "%6s %-7s %8s %8s %8s %8s %8s %8s %7s %7s %9s" % (
-        "n", "k", "model", "evaluate", "eval+dk", "jacobian", "frame", "scipy",
-        "ev/sp", "mod/sp", "model*")
-    print("median µs of CPU time per call   (* a new k at every call)")
+    sizes = [int(a) for a in sys.argv[1:]] or [200, 1000]
+    ks = [0.0, 0.3, 0.7, 0.75, 0.9089, 0.99, 1 - 1e-9, 1.0, 1 + 1e-9, 1.05, 1.2, 1.5, 3.0, 20.0]
+    head = "%6s %-12s %9s %9s %9s %7s %9s %9s" % ("n", "k", "scipy", "evaluate", "eval+dk",
+                                                 "ratio", "partials", "jacobian")
+    print("median µs of CPU time per call")
     print(head)
     print("-" * len(head))
     for n in sizes:
+        s = np.linspace(-4.0, 4.0, n)
         t = np.linspace(0.0, 1.0, n)
-        s = -6.0 + 12.0 * t
-        totals = np.zeros(6)
-        for k in KS:
-            model = median_us(lambda: Elastica(k, -6.0, 12.0, 1.3, 0.3, 0.5, -0.2).points(t), n)
-            ev = median_us(lambda: elliptic.evaluate(s, k), n)
-            ev_dk = median_us(lambda: elliptic.evaluate(s, k, True), n)
-            jac = median_us(lambda: Elastica(k, -6.0, 12.0, 1.3, 0.3, 0.5, -0.2).jacobian(t), n)
-            frm = median_us(lambda: frame(k, t), n)
-            base = median_us(lambda: scipy_values(s, k), n) if k < 1 else float("nan")
-            # a new k (k + i·1e-13) at every call: no per-k setup is reused
-            ks = (k + 1e-13 * i for i in itertools.count(1))
-            fresh = median_us(lambda: Elastica(next(ks), -6.0, 12.0, 1.3, 0.3, 0.5,
-                                               -0.2).points(t), n)
-            totals += (model, ev, ev_dk, jac, frm, fresh)
-            print("%6d %-7.5g %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %7.2f %7.2f %9.1f"
-                  % (n, k, model, ev, ev_dk, jac, frm, base, ev / base, model / base, fresh))
-        totals /= len(KS)
-        print("%6d %-7s %8.1f %8.1f %8.1f %8.1f %8.1f %8s %7s %7s %9.1f"
-              % ((n, "mean") + tuple(totals[:5]) + ("", "", "", totals[5])))
+        for k in ks:
+            base = median_us(lambda: scipy_values(s, k)) if k < 1 else float("nan")
+            ev = median_us(lambda: elliptic.evaluate(s, k))
+            ev_dk = median_us(lambda: elliptic.evaluate(s, k, True))
+            part = median_us(lambda: basic_zeta_partials(s, k))
+            # a new curve per call: an Elastica reuses its last Jacobi evaluation
+            full = median_us(lambda: Elastica(k, -2.0, 4.0, 1.0, 0.3, 0.0, 0.0).jacobian(t))
+            ratio = ev / base if k < 1 else float("nan")
+            print("%6d %-12.10g %9.1f %9.1f %9.1f %7.2f %9.1f %9.1f"
+                  % (n, k, base, ev, ev_dk, ratio, part, full))
 
 
 if __name__ == "__main__":

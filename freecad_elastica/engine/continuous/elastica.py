@@ -33,8 +33,7 @@ import math
 
 import numpy as np
 
-from .elliptic import Evaluation, _parity, evaluate, fill_rows, quarter_period
-from .elliptic_landen import _dot
+from .elliptic import _parity, evaluate, quarter_period
 from ..errors import ElasticaError
 
 __all__ = ["basic_zeta", "basic_zeta_partials", "basic_theta", "Elastica", "PARAM_NAMES"]
@@ -53,42 +52,6 @@ def _stack(x, y):
     out[:, 0] = x
     out[:, 1] = y
     return out
-
-
-#: rows of the work arrays of the fused methods: sn, dn, cn, E, s, 1, and for
-#: the Jacobian ∂/∂k of sn, dn, cn, E, then dn², sn dn, t dn², t sn dn, t
-_ROWS, _ROWS_DK = 6, 15
-
-
-def _jacobian_basis():
-    """(9, 13·14): the Jacobian's coefficients on the rows 2 .. 14 of the work
-    array, as a combination of the weights (Sc, Ss, c, s, kSc, kSs, kc, ks, 1)
-    with c, s = cos φ, sin φ; column x·7 + j for the x/y part of parameter j."""
-    cn, e, s, one, cn_k, e_k, dn2, sndn, tdn2, tsndn, t = 0, 1, 2, 3, 6, 7, 8, 9, 10, 11, 12
-    sc, ss, c_, s_, ksc, kss, kc, ks, unit = range(9)
-    terms = [  # (row, column, weight, factor)
-        # k: S·R·(2E_k, 2(1 - cn) - 2k cn_k)
-        (e_k, 0, sc, 2), (one, 0, ss, -2), (cn, 0, ss, 2), (cn_k, 0, kss, 2),
-        (e_k, 7, ss, 2), (one, 7, sc, 2), (cn, 7, sc, -2), (cn_k, 7, ksc, -2),
-        # s0 and ell: S·R·(2dn² - 1, 2k sn dn), times t for ell
-        (dn2, 1, sc, 2), (one, 1, sc, -1), (sndn, 1, kss, -2),
-        (dn2, 8, ss, 2), (one, 8, ss, -1), (sndn, 8, ksc, 2),
-        (tdn2, 2, sc, 2), (t, 2, sc, -1), (tsndn, 2, kss, -2),
-        (tdn2, 9, ss, 2), (t, 9, ss, -1), (tsndn, 9, ksc, 2),
-        # S: R·ζ, ζ = (2E - s, 2k(1 - cn));  φ: S·R'·ζ, R' = R turned by 90°
-        (e, 3, c_, 2), (s, 3, c_, -1), (one, 3, ks, -2), (cn, 3, ks, 2),
-        (e, 10, s_, 2), (s, 10, s_, -1), (one, 10, kc, 2), (cn, 10, kc, -2),
-        (e, 4, ss, -2), (s, 4, ss, 1), (one, 4, ksc, -2), (cn, 4, ksc, 2),
-        (e, 11, sc, 2), (s, 11, sc, -1), (one, 11, kss, -2), (cn, 11, kss, 2),
-        # x0, y0
-        (one, 5, unit, 1), (one, 13, unit, 1)]
-    basis = np.zeros((9, 13, 14))
-    for row, col, weight, factor in terms:
-        basis[weight, row, col] = factor
-    return basis.reshape(9, 13 * 14)
-
-
-_JACOBIAN_BASIS = _jacobian_basis()
 
 
 def basic_zeta(s, k):
@@ -156,17 +119,12 @@ class Elastica:
 
     def __init__(self, k, s0, ell, S, phi, x0=0.0, y0=0.0):
         self.k = self._check_k(k)
-        given = (s0, ell, S, phi, x0, y0)
-        try:
-            values = tuple(map(float, given))
-            # nan or inf in any of them reaches the sum (an overflow only
-            # sends finite values through the named checks below)
-            fine = math.isfinite(sum(values))
-        except (TypeError, ValueError):
-            fine = False
-        if not fine:
-            values = tuple(_finite(n, v) for n, v in zip(PARAM_NAMES[1:], given))
-        self.s0, self.ell, self.S, self.phi, self.x0, self.y0 = values
+        self.s0 = _finite("s0", s0)
+        self.ell = _finite("ell", ell)
+        self.S = _finite("S", S)
+        self.phi = _finite("phi", phi)
+        self.x0 = _finite("x0", x0)
+        self.y0 = _finite("y0", y0)
         if self.S <= 0.0:
             raise ElasticaError("scale S must be > 0, got %r" % (self.S,))
         if self.ell == 0.0:
@@ -252,43 +210,13 @@ class Elastica:
         serves them all.  A result with k-derivatives serves a request
         without.  The key is compared by value, so mutating t is harmless.
         """
-        rows = np.empty((_ROWS_DK if want_dk else _ROWS, s.shape[0]))
-        rows[4] = s
-        return self._evaluated(rows, want_dk)[0]
-
-    def _evaluated(self, rows, want_dk):
-        """(Evaluation, rows) at s = rows[4]: the work rows of the fused methods.
-
-        ``rows`` is a fresh (_ROWS, n) or (_ROWS_DK, n) array with s in row 4;
-        filled here as sn, dn, cn, E, s, 1 (then ∂/∂k of sn, dn, cn, E) unless
-        the last evaluation serves, whose rows are then returned instead.
-        """
-        s = rows[4]
-        last = self.__dict__.get("_last_evaluation")
+        last = getattr(self, "_last_evaluation", None)
         if (last is not None and last[0] == self.k and (last[2] or not want_dk)
-                and last[1].shape == s.shape and (last[1] == s).all()):
-            return last[3], last[4]
-        rows[5].fill(1.0)
-        if want_dk:
-            turns = fill_rows(s, self.k, rows[0:4], rows[6:10])
-            ev = Evaluation(rows[0], rows[2], rows[1], rows[3], turns,
-                            rows[6], rows[8], rows[7], rows[9])
-        else:
-            turns = fill_rows(s, self.k, rows[0:4])
-            ev = Evaluation(rows[0], rows[2], rows[1], rows[3], turns, None, None, None, None)
-        self._last_evaluation = (self.k, s, want_dk, ev, rows)
-        return ev, rows
-
-    def _rows(self, t, want_dk):
-        """(t as a flat array, Evaluation, rows) at s = s0 + ℓt (:meth:`_evaluated`)."""
-        t = np.asarray(t, dtype=float)
-        if t.ndim != 1:
-            t = t.reshape(-1)
-        rows = np.empty((_ROWS_DK if want_dk else _ROWS, t.shape[0]))
-        s = rows[4]
-        np.multiply(t, self.ell, out=s)
-        s += self.s0
-        return (t,) + self._evaluated(rows, want_dk)
+                and last[1].shape == s.shape and np.array_equal(last[1], s)):
+            return last[3]
+        ev = evaluate(s, self.k, want_dk)
+        self._last_evaluation = (self.k, s.copy(), want_dk, ev)
+        return ev
 
     def _zeta(self, s):
         ev = self._evaluation(s, False)
@@ -335,40 +263,18 @@ class Elastica:
             if t < 1:
                 raise ElasticaError("number of samples must be >= 1, got %d" % t)
             t = np.linspace(0.0, 1.0, int(t))
-        if type(self) is not Elastica:                  # CircularArc: its own ζ
-            _, s = self._s(t)
-            return self.S * self._rotate(self._zeta(s)) + np.array([self.x0, self.y0])
-        rows = self._rows(t, False)[2]
-        # S·R_φ·(2E - s, 2k(1 - cn)) + (x0, y0) as one product with rows cn, E, s, 1
-        c, sn, S = math.cos(self.phi), math.sin(self.phi), self.S
-        ks = 2.0 * self.k * S
-        return _dot(rows[2:6].T, np.array(((ks * sn, -ks * c), (2.0 * S * c, 2.0 * S * sn),
-                                           (-S * c, -S * sn),
-                                           (self.x0 - ks * sn, self.y0 + ks * c))))
+        _, s = self._s(t)
+        return self.S * self._rotate(self._zeta(s)) + np.array([self.x0, self.y0])
 
     def velocity(self, t):
         """dγ/dt = S·ℓ·R_φ·ζ'(s), (n, 2); its norm is the length."""
-        if type(self) is not Elastica:
-            _, s = self._s(t)
-            return (self.S * self.ell) * self._rotate(self._zeta_velocity(s))
-        _, ev, _ = self._rows(t, False)
-        # ζ' = (2dn² - 1, 2k sn dn): one product with rows dn², sn dn, 1
-        sn, dn = ev.sn, ev.dn
-        v = np.empty((3, sn.shape[0]))
-        np.multiply(dn, dn, out=v[0])
-        np.multiply(sn, dn, out=v[1])
-        v[2].fill(1.0)
-        c, s, sl = math.cos(self.phi), math.sin(self.phi), self.S * self.ell
-        ks = 2.0 * self.k * sl
-        return _dot(v.T, np.array(((2.0 * sl * c, 2.0 * sl * s), (-ks * s, ks * c),
-                                   (-sl * c, -sl * s))))
+        _, s = self._s(t)
+        return (self.S * self.ell) * self._rotate(self._zeta_velocity(s))
 
     def curvature(self, t):
         """Signed curvature (2.4): sign(ℓ)·(2k/S)·cn(s0 + ℓt), (n,)."""
-        if type(self) is not Elastica:
-            _, s = self._s(t)
-            return math.copysign(1.0, self.ell) * self._curvature_parts(s, False)[0] / self.S
-        return self._rows(t, False)[1].cn * (math.copysign(2.0 * self.k, self.ell) / self.S)
+        _, s = self._s(t)
+        return math.copysign(1.0, self.ell) * self._curvature_parts(s, False)[0] / self.S
 
     def curvature_derivative(self, t):
         """dκ/dσ along increasing t (σ the arc length): -2k sn dn / S², (n,)."""
@@ -383,29 +289,6 @@ class Elastica:
 
     def jacobian(self, t):
         """∂γ/∂(k, s0, ell, S, phi, x0, y0), analytic, shape (n, 2, 7)."""
-        if type(self) is not Elastica:
-            return self._jacobian_generic(t)
-        t, _, rows = self._rows(t, True)
-        # every column is linear in the rows cn, E, s, 1, ∂/∂k (sn, dn, cn, E),
-        # dn², sn dn, t dn², t sn dn, t: one product with _JACOBIAN_BASIS
-        np.multiply(rows[1], rows[1], out=rows[10])
-        np.multiply(rows[0], rows[1], out=rows[11])
-        np.multiply(t, rows[10], out=rows[12])
-        np.multiply(t, rows[11], out=rows[13])
-        rows[14] = t
-        c, sn, S, k = math.cos(self.phi), math.sin(self.phi), self.S, self.k
-        weights = np.array((S * c, S * sn, c, sn, k * S * c, k * S * sn, k * c, k * sn, 1.0))
-        basis = _dot(weights, _JACOBIAN_BASIS).reshape(13, 14)
-        n = t.shape[0]
-        if n <= 2048:
-            return _dot(rows[2:15].T, basis).reshape(n, 2, 7)
-        jac = np.empty((n, 14))              # long arrays in slices (BLAS is slow on them)
-        for a in range(0, n, 2048):
-            _dot(rows[2:15, a:a + 2048].T, basis, jac[a:a + 2048])
-        return jac.reshape(n, 2, 7)
-
-    def _jacobian_generic(self, t):
-        """:meth:`jacobian` from the basic-curve methods (CircularArc's)."""
         t, s = self._s(t)
         zeta, zeta_s, zeta_k = self._zeta_partials(s)
         c, sn = math.cos(self.phi), math.sin(self.phi)
