@@ -218,6 +218,11 @@ class Elastica:
         self._last_evaluation = (self.k, s.copy(), want_dk, ev)
         return ev
 
+    def remember_evaluation(self, s, ev):
+        """Take ``ev`` = evaluate(s, k, True) as the evaluation at basic arguments ``s``
+        (a caller that evaluated there already saves the next request its cost)."""
+        self._last_evaluation = (self.k, np.array(s, dtype=float), ev.e_k is not None, ev)
+
     def _zeta(self, s):
         ev = self._evaluation(s, False)
         return _stack(2.0 * ev.e - s, (2.0 * self.k) * (1.0 - ev.cn))

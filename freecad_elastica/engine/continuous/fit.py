@@ -7,8 +7,9 @@ gives its candidate starts and the arc-length, tangent and turning estimates;
 a scan of shape space against a table built once per process
 (:mod:`.fit_starts`) adds starts for other basins (the problem is
 non-convex, Fig. 1).  Every start is ranked by one evaluation of the
-reduced objective, and only the best ``N_SOLVE`` are solved by
-Levenberg–Marquardt on the variable-projection problem in (k, s0, ℓ); the
+reduced objective; the best ``N_SOLVE`` race through a few steps of
+Levenberg–Marquardt on the variable-projection problem in (k, s0, ℓ), and
+the best ``N_CONTINUE`` unfinished ones run on to their minima; the
 best of those (within ``GEOMETRIC_RATIO``) go on to the geometric stage —
 Levenberg–Marquardt on all seven parameters with every sample paired with
 its foot point, end conditions as constraints — and NLopt SLSQP, started
@@ -43,6 +44,10 @@ from ..results import FitResult
 N_SCAN = 12
 #: starts solved by the reduced stage (best by one evaluation of the objective)
 N_SOLVE = 10
+#: evaluations each ranked start gets before the race is judged, and how many of the
+#: unfinished ones then run to the end (:func:`_probe_and_continue`)
+PROBE_EVAL = 6
+N_CONTINUE = 2
 #: reduced solutions within this factor of the best go on to the geometric stage (at most 2)
 GEOMETRIC_RATIO = 1.3
 N_GEOMETRIC = 2
@@ -98,7 +103,7 @@ def ranked_starts(problem, guess, keep=N_SOLVE):
     red = problem.screening()
     scored = []
     for q in _distinct(qs):
-        f = red.fun(q)[0]
+        f = red.value(q)
         if np.isfinite(f):
             scored.append((f, q))
     problem.evaluations += red.evaluations
@@ -106,22 +111,59 @@ def ranked_starts(problem, guess, keep=N_SOLVE):
     return [q for _, q in scored[:keep]], red
 
 
+def _probe_and_continue(problem, starts, red, max_eval):
+    """Reduced solves from the ranked starts, raced: every start gets ``PROBE_EVAL``
+    evaluations (abandoned early when clearly worse than another's F, or on reaching a
+    minimum already found); the ``N_CONTINUE`` best unfinished probes then run to the end.
+    Returns [(F, q)] of the finished solves and [(violation, F, q)] of infeasible ones.
+
+    A start's F after a few Levenberg–Marquardt steps ranks it far better than
+    its F at the start, and a start crawling down a long valley no longer
+    spends the whole budget before a better basin is looked at.
+    """
+    solved, infeasible, open_probes = [], [], []
+    best_f = np.inf
+
+    def keep(out):
+        """Take a finished solve; True when it is a usable minimum."""
+        nonlocal best_f
+        if not np.isfinite(out.f) or abs(out.x[0]) > K_MAX or red.elastica(out.x) is None:
+            return False
+        if red.n_eq and out.violation > 1e-8:
+            infeasible.append((out.violation, out.f, out.x))
+            return False
+        solved.append((out.f, out.x))
+        best_f = min(best_f, out.f)
+        return True
+
+    probe = min(PROBE_EVAL, max_eval)
+    for q in starts:
+        out, _ = reduced_solve(problem, q, max_eval=probe, best_f=best_f, red=red,
+                               found=[x for _, x in solved])
+        if out.converged or out.message.startswith("abandoned") or probe >= max_eval:
+            keep(out)
+        elif np.isfinite(out.f):
+            open_probes.append(out)
+            best_f = min(best_f, out.f)       # its minimum lies below its F now
+    open_probes.sort(key=operator.attrgetter("f"))
+    usable = 0
+    for out in open_probes:
+        # a probe that ends in the circle's valley (k > K_MAX, covered by the exact arc)
+        # does not count: the next one is continued instead
+        if usable >= N_CONTINUE:
+            break
+        done, _ = reduced_solve(problem, out.x, max_eval=max_eval - probe,
+                                best_f=min((f for f, _ in solved), default=np.inf), red=red,
+                                found=[x for _, x in solved])
+        usable += keep(done)
+    return solved, infeasible
+
+
 def _cold(problem, guess, max_eval):
     """Reduced solves from the ranked starts, the geometric stage on the best few."""
     starts, _ = ranked_starts(problem, guess, N_SOLVE)
     red = problem.screening()
-    solved, infeasible = [], []
-    best_f = np.inf
-    for q in starts:
-        out, _ = reduced_solve(problem, q, max_eval=max_eval, best_f=best_f, red=red,
-                               found=[x for _, x in solved])
-        if not np.isfinite(out.f) or abs(out.x[0]) > K_MAX or red.elastica(out.x) is None:
-            continue
-        if red.n_eq and out.violation > 1e-8:
-            infeasible.append((out.violation, out.f, out.x))
-            continue
-        solved.append((out.f, out.x))
-        best_f = min(best_f, out.f)
+    solved, infeasible = _probe_and_continue(problem, starts, red, max_eval)
     solved.sort(key=operator.itemgetter(0))
     if not solved and infeasible:
         # no start reached the asked end conditions in the reduced stage: the geometric

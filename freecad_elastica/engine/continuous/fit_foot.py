@@ -29,11 +29,14 @@ import numpy as np
 
 from .elastica import Elastica
 from .elliptic import evaluate
+from .fit_reduced import through_ends
 from ..errors import ElasticaError
 from ..slsqp import minimize
 
-#: Newton iterations of the foot points per evaluation (warm: 1–3 are used)
+#: Newton iterations of the foot points per evaluation (warm: 1–3 are used) ...
 FEET_ITERATIONS = 12
+#: ... ending once no foot point moved by more than this (the error left is ~its square)
+NEWTON_DONE = 1e-7
 #: SLSQP's relative objective tolerance in the finish (the LM answer is already a minimum)
 FINISH_FTOL = 1e-9
 #: ... and its step tolerance in y (p = p0 + M·y: residuals move by about |Δy|)
@@ -72,7 +75,7 @@ def frame(el, t):
     return pts, vel, kappa
 
 
-def feet(el, X, t, iterations=FEET_ITERATIONS, tol=1e-13):
+def feet(el, X, t, iterations=FEET_ITERATIONS):
     """Foot-point parameters of the samples X (m, 2) on el, Newton from t.
 
     Newton on f(t) = (γ(t) − x)·γ'(t) with f' = |γ'|² + (γ − x)·γ'' and
@@ -83,7 +86,6 @@ def feet(el, X, t, iterations=FEET_ITERATIONS, tol=1e-13):
     t = np.array(t, dtype=float)
     L = el.length
     LL = L * L
-    last = np.inf
     for _ in range(iterations):
         g, v, kap = frame(el, t)
         d = g - X
@@ -92,11 +94,9 @@ def feet(el, X, t, iterations=FEET_ITERATIONS, tol=1e-13):
         f2 = np.where(f2 > 0.1 * LL, f2, LL)
         dt = np.clip(-f1 / f2, -0.05, 0.05)
         t += dt
-        step = float(np.max(np.abs(dt)))
-        # Newton converges quadratically: after a step below 1e-7 the next error is ~1e-14
-        if step < tol or last < 1e-7:
+        # Newton converges quadratically: after a step below 1e-7 the error left is ~1e-14
+        if float(np.max(np.abs(dt))) < NEWTON_DONE:
             break
-        last = step
     return t
 
 
@@ -139,8 +139,9 @@ class FootProblem:
             J = el.jacobian(t_all)                       # one evaluation with ∂/∂k ...
             g = el.points(t_all)                         # ... serves all of these
             v = el.velocity(t_all)[:n]                   # same t: the same evaluation
-            theta = el.tangent_angle(t_all[n:]) if self.tangents else None
-            Jt = el.tangent_angle_jacobian(t_all[n:]) if self.tangents else None
+            # over all of t_all, the evaluation above serves them; the ends are kept
+            theta = el.tangent_angle(t_all)[n:] if self.tangents else None
+            Jt = el.tangent_angle_jacobian(t_all)[n:] if self.tangents else None
         if mirrored:
             J = J * _MIRROR
             Jt = Jt * _MIRROR if Jt is not None else None
@@ -223,8 +224,8 @@ def slsqp_finish(prob, p, max_eval=3):
     out0 = prob._evaluate(p)
     if out0 is None:
         return None
+    # the frozen feet are those of p's evaluation, which stays cached as F⊥ at p
     prob.frozen_feet = out0[4].copy()
-    prob._key = None
     J = out0[1]
     M = root_inverse_of_gram(J)
 
@@ -273,6 +274,7 @@ class HeldEndsFootProblem:
         self.n_eq = problem.reduced().n_eq
         self.evaluations = 0
         self.sign = 1.0 if q[2] >= 0 else -1.0
+        self.X_ends = problem.P[[0, -1], 0] + 1j * problem.P[[0, -1], 1]
 
     def model(self, q):
         self.evaluations += 1
@@ -280,8 +282,7 @@ class HeldEndsFootProblem:
         if not (np.all(np.isfinite(q)) and q[2] * self.sign > 0):
             return None
         with np.errstate(all="ignore"):
-            red = self.problem.reduced(self.tau)
-            curve = red.elastica(q)
+            curve = through_ends(q, self.X_ends[0], self.X_ends[1])
             if curve is None:
                 return None
             tau = self.tau.copy()

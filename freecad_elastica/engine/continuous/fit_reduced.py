@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from .elastica import Elastica, basic_theta, basic_zeta_partials
+from .elastica import Elastica, _basic_half_angle, basic_theta, basic_zeta_partials
 from .elliptic import evaluate
 
 MODES = ("free", "ends", "tangents", "ends+tangents")
@@ -221,6 +221,41 @@ class ReducedProblem:
     def _solve_ends_tangents(self, out, ell):
         self._solve_ends(out, ell)
 
+    def value(self, q):
+        """F(q) alone, from one Jacobi evaluation without k-derivatives (ranking a start
+        needs no more); the same arithmetic as :meth:`fun`, so the same number."""
+        k, s0, ell = (float(v) for v in q)
+        self.evaluations += 1
+        if not (math.isfinite(k) and math.isfinite(s0) and math.isfinite(ell)):
+            return np.inf
+        n = len(self.tau)
+        s = s0 + ell * self._tau_ends
+        ev = evaluate(s, abs(k))
+        Z = np.empty(s.shape, dtype=complex)
+        Z.real = 2.0 * ev.e - s
+        Z.imag = (2.0 * k) * (1.0 - ev.cn)
+        with np.errstate(all="ignore"):
+            if self.mode.startswith("ends"):
+                a = (self.X[-1] - self.X[0]) / (Z[n + 1] - Z[n])
+                b = self.X[0] - a * Z[n]
+            else:
+                Zc, mean, D = self._centred(Z[:n])
+                if not D > 0:
+                    return np.inf
+                if self.mode == "tangents":
+                    half = _basic_half_angle(ev.__class__(*(v[n:n + 1] if v is not None else None
+                                                            for v in ev)), abs(k))
+                    theta0 = (-2.0 if k < 0 else 2.0) * float(half[0])
+                    U = np.exp(1j * (self.theta_a - theta0 - (np.pi if ell < 0 else 0.0)))
+                    a = float((np.vdot(Zc, self._w_Xc) * U.conjugate()).real) / D * U
+                else:
+                    a = np.vdot(Zc, self._w_Xc) / D
+                b = self._mean_X - a * mean
+            r = a * Z[:n] + (b - self.X)
+            wr = self.w * r.conjugate()
+            F = 0.5 * float(np.dot(wr, r).real)
+        return F if math.isfinite(F) else np.inf
+
     # -- NLopt-facing callables -------------------------------------------
     def fun(self, q):
         out = self._evaluate(q)
@@ -283,12 +318,30 @@ class ReducedProblem:
     def elastica(self, q):
         """The full 7-parameter Elastica for q with its optimal (a, b), k >= 0."""
         out = self._evaluate(q)
-        a, b = out["a"], out["b"]
-        S = abs(a)
-        if not (S > 0 and np.isfinite(S)) or q[2] == 0:
-            return None
-        k, s0, ell = (float(v) for v in q)
-        if k < 0:  # the mirror image: (−k, s0, ℓ, a) ≡ (k, −s0, −ℓ, −a)
-            k, s0, ell, a = -k, -s0, -ell, -a
-        return Elastica(k=k, s0=s0, ell=ell, S=float(S), phi=float(np.angle(a)),
-                        x0=float(b.real), y0=float(b.imag))
+        return elastica_of(q, out["a"], out["b"])
+
+
+
+def elastica_of(q, a, b):
+    """The Elastica a·ζ_k(s0 + ℓt) + b for q = (k, s0, ℓ), k >= 0; None when degenerate."""
+    S = abs(a)
+    if not (S > 0 and np.isfinite(S) and np.isfinite(b)) or q[2] == 0:
+        return None
+    k, s0, ell = (float(v) for v in q)
+    if k < 0:  # the mirror image: (−k, s0, ℓ, a) ≡ (k, −s0, −ℓ, −a)
+        k, s0, ell, a = -k, -s0, -ell, -a
+    return Elastica(k=k, s0=s0, ell=ell, S=float(S), phi=float(np.angle(a)),
+                    x0=float(b.real), y0=float(b.imag))
+
+
+def through_ends(q, X0, X1):
+    """The Elastica of q from the complex point X0 (t = 0) to X1 (t = 1): the ``ends``
+    modes' (a, b), from ζ at the two ends alone (what placing the samples' feet needs)."""
+    k, s0, ell = (float(v) for v in q)
+    s = np.array([s0, s0 + ell])
+    ev = evaluate(s, abs(k))
+    Z = (2.0 * ev.e - s) + 1j * ((2.0 * k) * (1.0 - ev.cn))
+    with np.errstate(all="ignore"):
+        a = (X1 - X0) / (Z[1] - Z[0])
+        b = X0 - a * Z[0]
+    return elastica_of(q, a, b)

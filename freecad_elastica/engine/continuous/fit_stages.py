@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from ..errors import ElasticaError
-from .fit_chart import ChartedProblem
+from .fit_chart import ChartedProblem, ShapeDataChart
 from .fit_foot import FootProblem, HeldEndsFootProblem, feet, signed_curve, slsqp_finish
 from .fit_polish import polish
 from .fit_projection import recut
@@ -224,17 +224,26 @@ def _give_up_above(best_f):
 def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL, best_f=np.inf):
     """LM on F⊥ from p: (LMOutcome with .x the seven parameters, FootProblem with its feet).
 
-    With held ends the LM runs in q alone (:class:`.fit_foot.HeldEndsFootProblem`,
-    log chart); with free ends in the intrinsic chart of :mod:`.fit_chart`
+    With held ends the LM runs in q alone (:class:`.fit_foot.HeldEndsFootProblem`)
+    seen in its curvature data (:class:`.fit_chart.ShapeDataChart`; the log chart
+    where that one is singular); with free ends in the intrinsic chart of :mod:`.fit_chart`
     (in the seven parameters where that chart is singular: k = 0).
     """
     if problem.mode.startswith("ends"):
         held = HeldEndsFootProblem(problem, p[:3], fp.tau)
-        chart = LogChart(p[:3])
-        lm = solve(_charted(held.model, chart), chart.to_z(p[:3]), max_eval=max_eval, ftol=1e-10,
+        # in the curvature-data chart where it is regular (k > 0): nearly straight and
+        # nearly circular shapes took 40 and more steps in (log k, s0, log|ℓ|)
+        chart = ShapeDataChart(p[:3])
+        if chart.regular(p[:3]):
+            model = chart.charted(held.model)
+        else:
+            chart = LogChart(p[:3])
+            model = _charted(held.model, chart)
+        lm = solve(model, chart.to_z(p[:3]), max_eval=max_eval, ftol=1e-10,
                    f_abs=F_ABS, give_up=_give_up_above(best_f))
         problem.evaluations += held.evaluations
-        if not np.isfinite(lm.f) or held.model(chart.to_q(lm.x)) is None:
+        q_lm = chart.to_q(lm.x)
+        if not np.isfinite(lm.f) or q_lm is None or held.model(q_lm) is None:
             return None
         lm.x = held.curve.params
         fp.tau = held.tau
