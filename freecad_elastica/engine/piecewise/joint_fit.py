@@ -31,10 +31,11 @@ from . import pieces as pc
 from .blade import inequalities
 from .chart import ChartedProblem
 from .geometry import assign_to_chain, foot_points, wrap_angle
+from .solver import gauss_newton, minimize
+from ..continuous.levenberg_marquardt import solve as lm_solve
 
 #: how far (in t) pieces are continued when samples are re-assigned between rounds
 EXTEND = 0.25
-from .solver import gauss_newton, minimize
 
 #: most data samples per piece in one SLSQP run (more cost time, not accuracy)
 PER_PIECE = 120
@@ -233,11 +234,17 @@ def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
         data = _piece_data(owner, tau, pts, lengths, per_piece)
         if weights is not None:
             data = [(sel, t, w * weights[sel]) for sel, t, w in data]
-        res = _residuals(chain, data, pts, scale)
+        res = _residuals(chain, data, pts, scale, pinned=_pinned_ends(closed, ends, len(pts)))
         charted = ChartedProblem(chain, res)
         y, ev, ok, message = gauss_newton(charted.residuals, charted.y0(x),
                                           eq=charted.eq if n_eq else None, lower=lower,
                                           max_iter=max_iter, xtol=xtol)
+        if not ok and m > 1 and not limits.active:
+            # Gauss-Newton in this form creeps where the join constraints curve (a full
+            # step raises the ℓ1 merit and is cut back: a known chain stopped 1e-9 off
+            # after 80 iterations): the null-space LM goes on from its last point
+            y, ev_lm, ok, message = _continue_lm(charted, y, n_eq, lower, max_iter, xtol)
+            ev += ev_lm
         x = charted.x_of(y)[0]
         evaluations += ev
         if limits.active:
@@ -283,15 +290,38 @@ def _project(parts, pts, owner):
     return tau
 
 
-def _residuals(chain, data, pts, scale):
+def _pinned_ends(closed, ends, n):
+    """{sample index: t} of the free ends of an open chain: the first sample paired with
+    t = 0 of the first piece, the last with t = 1 of the last (as the single fit pairs its
+    end samples).  Otherwise how far an end piece runs past its last sample is a direction
+    the objective does not see (that sample's foot is then inside the piece, its residual
+    zero): a known chain came back exact in shape, its last piece 6e-4·L too long."""
+    if closed:
+        return {}
+    pinned = {}
+    if ends.start_point is None:
+        pinned[0] = 0.0
+    if ends.end_point is None:
+        pinned[n - 1] = 1.0
+    return pinned
+
+
+def _residuals(chain, data, pts, scale, pinned=None):
     """Distance residuals of the samples to their pieces, foot points re-projected each call.
 
     For a sample whose foot point is inside its piece the residual is the
     signed normal distance n·(γ(τ*) − x) with derivative n·∂γ/∂p (exact:
     ∂γ/∂τ ⟂ n at a foot point); at a clamped end (τ* = 0 or 1) it is the
-    2-vector γ(τ*) − x.  Weights √w, divided by ``scale``.
+    2-vector γ(τ*) − x.  Weights √w, divided by ``scale``.  ``pinned``
+    ({sample index: t}, see :func:`_pinned_ends`) fixes the feet of free end samples.
     """
     feet = [np.asarray(t, dtype=float).copy() for (_, t, _) in data]
+    pins = [[] for _ in data]       # per piece: (position in its samples, fixed t)
+    for idx, tp in (pinned or {}).items():
+        i = 0 if tp == 0.0 else len(data) - 1
+        where = np.flatnonzero(data[i][0] == idx)
+        if len(where):
+            pins[i].append((int(where[0]), tp))
 
     def res(xv):
         parts = chain.build(xv)
@@ -301,11 +331,15 @@ def _residuals(chain, data, pts, scale):
                 continue
             x = pts[sel]
             t = feet[i]
+            for j, tp in pins[i]:
+                t[j] = tp
             for _ in range(FOOT_STEPS):  # foot-point Gauss-Newton steps, then the final frame
                 g, v, jac = pc.frame_and_jac(parts[i], t, chain.masks[i])
                 step = np.einsum("ij,ij->i", x - g, v) / np.maximum(np.einsum("ij,ij->i", v, v),
                                                                     1e-300)
                 t_new = np.clip(t + step, 0.0, 1.0)
+                for j, tp in pins[i]:
+                    t_new[j] = tp
                 if np.max(np.abs(t_new - t)) < 1e-13:
                     break
                 t = t_new
@@ -356,3 +390,26 @@ def _polish(chain, x, steps=4):
             break
         x = trial
     return x
+
+
+def _continue_lm(charted, y0, n_eq, lower, max_iter, xtol):
+    """Levenberg–Marquardt (:mod:`..continuous.levenberg_marquardt`: null-space steps
+    for the join constraints) from y0: (y, evaluations, converged, message).  It keeps
+    only steps that lower the merit, so the answer is never worse than y0."""
+
+    def model(y):
+        try:
+            x = charted.x_of(y)[0]
+            if lower is not None and np.any(x < lower):
+                return None
+            r, J = charted.residuals(y)
+            c, C = charted.eq(y) if n_eq else (None, None)
+        except (ValueError, ArithmeticError):
+            return None
+        return r, J, c, C
+    # its step test is scaled by the Jacobian's column norms (~1/scale here): the decrease
+    # and rejection tests end it instead
+    out = lm_solve(model, y0, max_eval=max_iter, ftol=1e-14, xtol=1e-16 * xtol)
+    if not np.isfinite(out.f):
+        return y0, out.evaluations, False, out.message
+    return out.x, out.evaluations, out.converged, out.message
