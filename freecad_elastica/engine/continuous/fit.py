@@ -232,7 +232,7 @@ def make_problem(pts, mode, tangents=None):
     return problem, guess
 
 
-def _warm(problem, start, max_eval):
+def _warm(problem, start, max_eval, polish=True):
     """The geometric stage from the given Elastica alone (None when it cannot start)."""
     el = problem.to_normalized(start)
     fp = problem.foot(problem.tau0)
@@ -244,7 +244,7 @@ def _warm(problem, start, max_eval):
             return None
         # re-cut so that the end samples' foot points are t = 0 and 1 (fit_projection.recut)
         p = np.array([el.k, el.s0 + el.ell * t0, el.ell * (t1 - t0), el.S, el.phi, el.x0, el.y0])
-    return geometric_solve(problem, fp, p, max_eval=max_eval)
+    return geometric_solve(problem, fp, p, max_eval=max_eval, polish=polish)
 
 
 def _check_max_iter(max_iter):
@@ -311,8 +311,7 @@ def _warm_fit(pts, mode, tangents, start, max_eval):
     the end tangents of :func:`~..sampled_geometry.chord_geometry`, the
     whole turns counted on ``start``.
     """
-    turning = float(np.diff(start.tangent_angle(np.array([0.0, 1.0])))[0])
-    problem = NormalizedProblem(pts, mode, tangents, warm_turning=turning)
+    problem = _warm_problem(pts, mode, tangents, start)
     warm = _warm(problem, start, max_eval)
     if warm is None or not (warm[0].converged and warm[0].constraint_violation <= 1e-9):
         return None
@@ -321,6 +320,24 @@ def _warm_fit(pts, mode, tangents, start, max_eval):
         if np.isfinite(lm.f_start) else np.nan
     return _choose(problem, pts, [(problem.to_user(curve), out, out.iterations, fp.tau)],
                    {"R4": R4_start}, start, mode)
+
+
+def _warm_problem(pts, mode, tangents, start):
+    turning = float(np.diff(start.tangent_angle(np.array([0.0, 1.0])))[0])
+    return NormalizedProblem(pts, mode, tangents, warm_turning=turning)
+
+
+def warm_curve(pts, mode, tangents, start, max_eval=DEFAULT_EVAL):
+    """The local solve of a warm refit alone, for callers that judge the curve themselves
+    (the piecewise search's span verdicts): no polish where Levenberg–Marquardt stalls, no
+    cold fallback, no scoring.  The Elastica in the input's frame, or None when the solve
+    does not meet the asked end conditions (``mode`` as in :func:`_mode`; ``pts`` clean).
+    """
+    problem = _warm_problem(pts, mode, tangents, start)
+    warm = _warm(problem, start, max_eval, polish=False)
+    if warm is None or not warm[0].constraint_violation <= 1e-9:
+        return None
+    return problem.to_user(warm[2])
 
 
 def _check_tangents(tangents):

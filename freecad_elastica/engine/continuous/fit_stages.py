@@ -265,9 +265,9 @@ def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL, best_f=np.inf):
     return lm, fp
 
 
-def finish(problem, lm, fp, *, max_eval=FOOT_EVAL):
-    """NLopt SLSQP from the LM answer (the reported fit), the polish where LM stalled:
-    (SLSQP outcome, FootProblem, Elastica, LM outcome) or None."""
+def finish(problem, lm, fp, *, max_eval=FOOT_EVAL, polish=True):
+    """NLopt SLSQP from the LM answer (the reported fit), the polish where LM stalled
+    (unless ``polish`` is false): (SLSQP outcome, FootProblem, Elastica, LM outcome) or None."""
     before = fp.evaluations
     final = slsqp_finish(fp, lm.x)
     problem.evaluations += fp.evaluations - before
@@ -278,15 +278,15 @@ def finish(problem, lm, fp, *, max_eval=FOOT_EVAL):
     except ElasticaError:  # S <= 0 or ℓ = 0: no candidate
         return None
     fp.tau = fp.feet_at(final.x)
-    if not (lm.converged and final.converged):
+    if polish and not (lm.converged and final.converged):
         return _polished(problem, final, fp, curve, lm, max_eval)
     return final, fp, curve, lm
 
 
-def geometric_solve(problem, fp, p, *, max_eval=FOOT_EVAL):
+def geometric_solve(problem, fp, p, *, max_eval=FOOT_EVAL, polish=True):
     """:func:`geometric_lm` then :func:`finish`."""
     done = geometric_lm(problem, fp, p, max_eval=max_eval)
-    return None if done is None else finish(problem, *done, max_eval=max_eval)
+    return None if done is None else finish(problem, *done, max_eval=max_eval, polish=polish)
 
 
 def _polished(problem, final, fp, curve, lm, max_eval):

@@ -33,8 +33,11 @@ import numpy as np
 from . import blade
 from .geometry import foot_points, polyline_distance
 from .joint_fit import Ends, joint_fit
+from ..continuous.fit import warm_curve
 from ..continuous.initializer import initial_guess
 
+#: evaluation budget of a span's warm single fit
+WARM_EVAL = 40
 #: fewest working samples on a span (the single fit needs at least four distinct points)
 MIN_SPAN = 5
 #: a join whose two windows deviate less than this part of the tolerance is left alone
@@ -81,11 +84,13 @@ class Search:
     cold: str = "short"
     probe_last: bool = False
     confirm: bool = True
+    single_warm: bool = True
 
 
 FAST = Search()
 LEGACY = Search(starts=2, thorough_starts=1, jump=None, warm=1, overlap=False, max_iter=20,
-                xtol=1e-7, fit_points=None, cold="first", probe_last=True, confirm=False)
+                xtol=1e-7, fit_points=None, cold="first", probe_last=True, confirm=False,
+                single_warm=False)
 #: the settings new ``SpanFitter``s take (the benchmark switches to ``LEGACY`` for its ratio)
 SEARCH = FAST
 
@@ -240,10 +245,13 @@ class SpanFitter:
         best = None
         for start in self._starts(i, j, pts, thorough):
             try:
-                out = joint_fit([start], pts, closed=False, continuity="G0", ends=ends,
-                                limits=blade.BladeLimits(), scale=self.tolerance, rounds=1,
-                                max_iter=opt.max_iter, xtol=opt.xtol, **extra)
-                cand = self._judge(i, j, out.pieces[0], pts)
+                curve = self._warm_single(pts, start, ang) if opt.single_warm else None
+                if curve is None:
+                    out = joint_fit([start], pts, closed=False, continuity="G0", ends=ends,
+                                    limits=blade.BladeLimits(), scale=self.tolerance, rounds=1,
+                                    max_iter=opt.max_iter, xtol=opt.xtol, **extra)
+                    curve = out.pieces[0]
+                cand = self._judge(i, j, curve, pts)
             except (ValueError, ArithmeticError, np.linalg.LinAlgError):
                 continue
             if best is None or cand.deviation < best.deviation:
@@ -260,6 +268,15 @@ class SpanFitter:
             if best is None or cold.deviation < best.deviation:
                 best = cold
         return best
+
+    def _warm_single(self, pts, start, ang):
+        """The engine's warm refit of the span from ``start`` with the span's end conditions
+        (its local solve alone), or None when that does not converge on them."""
+        if start.kind == "arc":
+            return None
+        mode = "ends+tangents" if self.fix_tangents else "ends"
+        return warm_curve(np.asarray(pts, dtype=float), mode, ang if self.fix_tangents else None,
+                          start, WARM_EVAL)
 
     def _cold(self, i, j, pts, ang):
         """The verdict of the full multi-start fitter on span [i, j]."""
