@@ -51,6 +51,17 @@ def chain_points(chain, n_per_piece=200):
     return np.concatenate(parts)
 
 
+def bumped(pts, where, height, width=0.06):
+    """``pts`` moved along their normals by a Gaussian bump of ``height``·L centred at
+    arc-length fraction ``where`` (what dragging one pole of a spline does, roughly)."""
+    pts = np.asarray(pts, dtype=float)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+    d = np.gradient(pts, axis=0)
+    normal = np.column_stack([-d[:, 1], d[:, 0]]) / np.hypot(*d.T)[:, None]
+    w = np.exp(-0.5 * ((s / s[-1] - where) / width) ** 2)
+    return pts + height * s[-1] * w[:, None] * normal
+
+
 def fig10_points(n=400):
     """A wavy open curve of length ≈ 330 mm with two inflections (Fig. 10-like)."""
     u = np.linspace(0.0, 1.0, int(n))

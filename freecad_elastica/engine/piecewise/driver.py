@@ -64,6 +64,7 @@ from . import blade, refine, segmentation, transitions
 from .geometry import local_frame
 from .joint_fit import Ends
 from .result import assemble
+from .warm_chain import start_pieces, warm_chain
 
 #: points of the working sample used by the segmentation search
 WORK_POINTS = 300
@@ -104,7 +105,7 @@ def _working_indices(s, closed, count):
 
 def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max_segments=50,
                   closed=None, hold_ends=True, no_inflection=False, max_curvature=None,
-                  max_length=None, compare_bisection=True, single_fit=None):
+                  max_length=None, compare_bisection=True, single_fit=None, start=None):
     """Fit a chain of elastica to ``points`` within ``tolerance`` (input units).
 
     ``continuity``: "G0" shared points, "G1" shared points and tangents,
@@ -119,7 +120,10 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     the splitting at middles goes on until the G2 joint fit of the pieces
     is within it (§5: "C² continuity if end-points are allowed to move").
     ``single_fit`` replaces the single-piece fitter (default
-    ``engine.continuous.fit.fit``).  Returns a :class:`PiecewiseResult`.
+    ``engine.continuous.fit.fit``).  ``start``: an earlier (continuous) result for
+    this curve before a small edit: its joins and pieces are refitted to the new
+    input at once (:mod:`.warm_chain`), and the full search runs only if that chain
+    misses the tolerance.  Returns a :class:`PiecewiseResult`.
     """
     if continuity not in CONTINUITIES:
         raise ElasticaError("continuity must be one of %s; got %r" % (", ".join(CONTINUITIES),
@@ -132,7 +136,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                              max_segments=max_segments, closed=closed, hold_ends=hold_ends,
                              no_inflection=no_inflection, max_curvature=max_curvature,
                              max_length=max_length, compare_bisection=compare_bisection,
-                             single_fit=single_fit)
+                             single_fit=single_fit, start=start)
         return discretize(cont, points, tolerance=tolerance, continuity=continuity)
     if model != "continuous":
         raise ElasticaError("the piecewise model must be 'continuous' or 'discrete'; got %r"
@@ -148,6 +152,8 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
         raise ElasticaError("max_segments must be at least 1; got %d" % max_segments)
     limits = blade.BladeLimits(bool(no_inflection), _positive("max_curvature", max_curvature),
                                _positive("max_length", max_length))
+    if start is not None:
+        start_pieces(start)       # a bad start is refused before any work
     arr = clean_points(points, allow_closed=True)
     closed = is_closed(arr) if closed is None else bool(closed)
     if closed and not is_closed(arr):
@@ -184,6 +190,21 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                     P[-1].copy(), float(angles[0][-1]) if hold_angles else None)
     task = refine.Task(data_pts=P[:-1] if closed else P, work=work, closed=closed,
                        continuity=continuity, ends=ends, limits=limits_n, tol=tol_n)
+
+    def result(found, bisection_count, fits):
+        return assemble(found.outcome, found.cands, task.data_pts, found.owner, found.dist,
+                        found.dev, closed=closed, continuity=continuity, limits=limits,
+                        tolerance=tol, centre=centre, scale=L, greedy_count=found.search_count,
+                        bisection_count=bisection_count, fits=fits,
+                        hold_ends=hold_ends and not closed)
+
+    if start is not None:
+        found = warm_chain(start, task, P[work], centre, L)
+        if found is not None and found.converged and found.pieces <= max_segments:
+            res = result(found, None, 0)
+            if res.converged:
+                res.message = "refitted from the start chain: " + res.message
+                return res
 
     # §5's plain bisection (pieces within the full tolerance) is the first
     # segmentation tried, merged and balanced: the search starts from it
@@ -230,11 +251,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             break  # met without a split for the tolerance: a smaller margin gives no fewer
     fits = sum(j.fits for j in judges)  # the search's span fits (the merge pass's not counted)
     best = refine.merge_pass(task, fitter, best)
-    res = assemble(best.outcome, best.cands, task.data_pts, best.owner, best.dist, best.dev,
-                   closed=closed, continuity=continuity, limits=limits, tolerance=tol,
-                   centre=centre, scale=L, greedy_count=best.search_count,
-                   bisection_count=bisection_count, fits=fits,
-                   hold_ends=hold_ends and not closed)
+    res = result(best, bisection_count, fits)
     if best.stalled and not res.converged:
         res.message = ("splitting stopped: %d splits in a row did not lower the largest "
                        "deviation (%.3g); %s" % (refine.STALL_ROUNDS, float(np.max(best.dev) * L),
