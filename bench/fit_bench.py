@@ -253,6 +253,9 @@ def main():
     ap.add_argument("--max-n", type=int, default=100000, help="largest n of the scaling table")
     args = ap.parse_args()
     names = list(BEZIERS)[:4] if args.quick else list(BEZIERS)
+    # the shape-space table of the starts is built once per process (~40 ms): built here,
+    # before any timing, so that the first row does not carry it
+    fit(bezier_points("C-shallow", 50))
     tables = ["cold", "warm", "scaling", "batch"] if args.table == "all" else [args.table]
     if "cold" in tables:
         table_cold(names)
