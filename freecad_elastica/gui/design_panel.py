@@ -28,7 +28,7 @@ class DesignTaskPanel:
         self.first, self.second, self.feature = first, second, feature
         self.design = None
         self.node = self.graph = None
-        self.form = Gui.PySideUic.loadUi(resources.ui_file("design_panel"))
+        self.form = resources.load_ui("design_panel")
         self.form.setWindowIcon(QtGui.QIcon(resources.icon("ElasticaBetweenEnds")))
         self.form.picksLabel.setText("From <b>%s.%s</b> to <b>%s.%s</b>" % tuple(
             html.escape(t) for t in (first[0].Label, first[1], second[0].Label, second[1])))

@@ -27,7 +27,7 @@ class SinglePage:
         self.source, self.subnames, self.feature = source, list(subnames), feature
         self.fit, self.fit_key = None, None
         self.preview = preview.Preview()
-        self.form = Gui.PySideUic.loadUi(resources.ui_file("fit_panel"))
+        self.form = resources.load_ui("fit_panel")
         if model == "discrete":
             self.icon, self.title = "FitDiscreteElastica", "Fit Discrete Elastica"
         opts = fitting.options(model=model) if feature is None else fit_feature.options_of(feature)

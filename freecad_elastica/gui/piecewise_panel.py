@@ -68,7 +68,7 @@ class PiecewisePage:
         self.source, self.subnames, self.feature = source, list(subnames), feature
         self.fit, self.fit_opts = None, None
         self.preview = PiecewisePreview()
-        self.form = Gui.PySideUic.loadUi(resources.ui_file("piecewise_panel"))
+        self.form = resources.load_ui("piecewise_panel")
         # a feature holds the piecewise options under its class's names (Proxy.piecewise)
         self.props = getattr(getattr(feature, "Proxy", None), "piecewise", None)
         self.add_model_box(feature is None or "model" in self.props.property_of)

@@ -47,7 +47,7 @@ class FitTaskPanel:
     def _container(self):
         """Mode box over a stack of the pages' forms (every form from its .ui file: a
         widget made in Python and deleted by the task dialog would leave a stale wrapper)."""
-        form = Gui.PySideUic.loadUi(resources.ui_file("fit_mode_panel"))
+        form = resources.load_ui("fit_mode_panel")
         for mode in MODES:
             if mode in self.pages:
                 form.stack.addWidget(self.pages[mode].form)

@@ -7,13 +7,13 @@ set -eu
 root=$(cd "$(dirname "$0")/../../.." && pwd)
 out=${ELASTICA_TEST_OUTPUT:-$root/test-output/gui}
 mkdir -p "$out"
-rm -f "$out/result.json" "$out/result_piecewise_design.json"
+rm -f "$out"/result*.json
 home=$(mktemp -d)
 trap 'rm -rf "$home"' EXIT
 HOME=$home XDG_DATA_HOME= "$root/tools/install_addon.sh" >/dev/null
 export HOME="$home" ELASTICA_ROOT="$root" ELASTICA_TEST_OUTPUT="$out" QTWEBENGINE_DISABLE_SANDBOX=1
 failed=0
-for pair in gui_fit_command:result gui_piecewise_design:result_piecewise_design; do
+for pair in gui_panels:result_panels gui_fit_command:result gui_piecewise_design:result_piecewise_design; do
     script=${pair%%:*}
     result=${pair#*:}
     status=0

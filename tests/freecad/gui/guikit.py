@@ -1,0 +1,93 @@
+"""What the GUI test scripts share: checks, settling the event loop, finding panels.
+
+Each script records named checks and writes them as JSON; run.sh reads
+``"passed"``.  Helpers here touch only Qt and FreeCADGui, no add-on code.
+"""
+
+import json
+import os
+import sys
+import time
+import traceback
+
+import FreeCAD as App
+import FreeCADGui as Gui
+
+ROOT = os.environ["ELASTICA_ROOT"]
+OUT = os.environ.get("ELASTICA_TEST_OUTPUT") or os.path.join(ROOT, "test-output", "gui")
+if ROOT not in sys.path:
+    sys.path.insert(0, ROOT)
+checks = []
+
+
+def check(name, ok, detail=""):
+    checks.append({"check": name, "ok": bool(ok), "detail": str(detail)})
+    App.Console.PrintMessage("GUI-TEST %s %s %s\n" % ("PASS" if ok else "FAIL", name, detail))
+    return ok
+
+
+def settle(n=5):
+    for _ in range(n):
+        Gui.updateGui()
+
+
+def wait_until(predicate, timeout, step=0.02):
+    """Run the event loop until ``predicate()`` or ``timeout`` seconds; True if it held."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        Gui.updateGui()
+        if predicate():
+            return True
+        time.sleep(step)
+    return bool(predicate())
+
+
+def visible(cls, name=None):
+    from PySide import QtGui
+    found = Gui.getMainWindow().findChildren(getattr(QtGui, cls), name) if name else \
+        Gui.getMainWindow().findChildren(getattr(QtGui, cls))
+    return [w for w in found if w.isVisible()]
+
+
+def panel(name):
+    """(visible form named ``name``, the task dialog's OK/Cancel box) or Nones."""
+    from PySide import QtGui
+    forms = visible("QWidget", name)
+    boxes = [b for b in visible("QDialogButtonBox") if b.button(QtGui.QDialogButtonBox.Ok)]
+    return (forms[0] if forms else None), (boxes[0] if boxes else None)
+
+
+def press(box, which):
+    from PySide import QtGui
+    box.button(getattr(QtGui.QDialogButtonBox, which)).click()
+    settle()
+
+
+def select(*picks):
+    Gui.Selection.clearSelection()
+    for obj, *sub in picks:
+        Gui.Selection.addSelection(obj, *sub)
+    settle()
+
+
+def shot(name):
+    os.makedirs(OUT, exist_ok=True)
+    Gui.getMainWindow().grab().save(os.path.join(OUT, name))
+
+
+def run(main, result_name):
+    """Run ``main()``, write ``result_name`` and leave FreeCAD with 0 only if every check passed."""
+    code = 1
+    try:
+        main()
+        code = 0 if checks and all(c["ok"] for c in checks) else 1
+    except Exception:
+        check("no exception", False, traceback.format_exc())
+    finally:
+        os.makedirs(OUT, exist_ok=True)
+        with open(os.path.join(OUT, result_name), "w") as f:
+            json.dump({"passed": code == 0, "checks": checks}, f, indent=1)
+        for d in list(App.listDocuments()):
+            App.closeDocument(d)
+        sys.stdout.flush()
+        os._exit(code)
