@@ -85,20 +85,26 @@ def _fit_piecewise():
     return func
 
 
-def run_engine(points, opts, closed):
-    """The engine's piecewise fit of (n, 2) ``points`` with ``opts``."""
+def engine_request(points, opts, closed):
+    """The engine call for (n, 2) ``points`` with ``opts``, as plain data:
+    ``{"call": "piecewise", "args": ..., "kwargs": ...}`` (app/engine_job.py runs it
+    in another process)."""
     import inspect
-    func = _fit_piecewise()
-    extra = {}
-    if "compare_bisection" in inspect.signature(func).parameters:
-        extra["compare_bisection"] = False  # §5's bisection is for the bench, not for users
+    kwargs = dict(continuity=opts["continuity"], closed=closed, hold_ends=opts["hold_ends"],
+                  no_inflection=opts["no_inflection"], max_curvature=opts["max_curvature"] or None,
+                  max_length=opts["max_length"] or None, max_segments=opts["max_segments"])
+    if "compare_bisection" in inspect.signature(_fit_piecewise()).parameters:
+        kwargs["compare_bisection"] = False  # §5's bisection is for the bench, not for users
     if opts["model"] != "continuous":  # only then, so an engine without ``model`` still runs
-        extra["model"] = opts["model"]
-    return func(points, opts["tolerance"], continuity=opts["continuity"], closed=closed,
-                hold_ends=opts["hold_ends"], no_inflection=opts["no_inflection"],
-                max_curvature=opts["max_curvature"] or None,
-                max_length=opts["max_length"] or None, max_segments=opts["max_segments"],
-                **extra)
+        kwargs["model"] = opts["model"]
+    return {"call": "piecewise", "args": (np.asarray(points, float), opts["tolerance"]),
+            "kwargs": kwargs}
+
+
+def run_engine(points, opts, closed):
+    """The engine's piecewise fit of (n, 2) ``points`` with ``opts``, in this process."""
+    request = engine_request(points, opts, closed)
+    return _fit_piecewise()(*request["args"], **request["kwargs"])
 
 
 def _vec(p):

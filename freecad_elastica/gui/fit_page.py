@@ -107,8 +107,8 @@ class SinglePage:
         self.redraw()
         return self.fit is not None
 
-    def current(self):
-        """The fit for the current options, fitting again if they changed."""
+    def current(self, then=None):
+        """The fit for the current options, fitting again (here, at once) if they changed."""
         opts = self.options()
         if self.fit is None or self.fit_key != tuple(opts[k] for k in FIT_KEYS):
             if not self.refit():

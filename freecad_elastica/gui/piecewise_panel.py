@@ -3,7 +3,10 @@
 Shown by Fit Piecewise Elastica, by the panel's mode box, and when editing a
 feature in piecewise mode (an ElasticaFit, or an older ElasticaPiecewise).
 A piecewise fit can take a minute, so the page fits when "Fit" is pressed
-(or on OK when it has not fitted yet), never on every change.  The pieces
+(or on OK when it has not fitted yet), never on every change, and the fit
+runs in another process (fit_worker): a busy bar, the time and the single
+fits tried so far show meanwhile, "Stop" (or Cancel, or leaving the page)
+kills it; OK pressed during a fit applies the fit when it ends.  The pieces
 are drawn as a preview outside the document and listed in the segment
 table, which "Export" writes as CSV or JSON.  The panel
 (task_panel.FitTaskPanel) owns the buttons and the transaction.  The model
@@ -21,7 +24,7 @@ import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
 from ..app import piecewise_api, piecewise_fit, piecewise_input
-from . import coin_lines, resources
+from . import coin_lines, fit_worker, resources
 
 #: table columns shown (the export writes all of them)
 SHOWN = ("index", "length", "k", "start_angle_deg", "end_angle_deg", "min_bend_radius",
@@ -87,7 +90,10 @@ class PiecewisePage:
             if hasattr(fit, "bsplines"):  # the feature's last piecewise fit, even in single mode
                 self.fit, self.fit_opts = fit, dict(fit.options)
                 self.show_result()
+        self.job, self.job_opts, self.job_curve, self.then = None, None, None, None
+        self.set_busy(False)
         self.form.fitButton.clicked.connect(self.refit)
+        self.form.stopButton.clicked.connect(self.stop)
         self.form.exportButton.clicked.connect(self.export)
 
     def add_model_box(self, enabled):
@@ -103,6 +109,7 @@ class PiecewisePage:
         self.preview.show(self.fit)  # no fit here: it can take a minute, "Fit" starts it
 
     def deactivate(self):
+        self.stop(quiet=True)
         self.preview.clear()
 
     def set_widgets(self, opts):
@@ -135,35 +142,106 @@ class PiecewisePage:
         return all(self.fit_opts[k] == opts[k] for k in opts if k != "construction")
 
     def refit(self):
+        """Start a fit with the current options in the background (True if it started)."""
+        self.stop(quiet=True)
         self.fit, self.fit_opts = None, None
         self.form.exportButton.setEnabled(False)
-        QtGui.QApplication.setOverrideCursor(QtCore.Qt.WaitCursor)
+        self.preview.clear()
         try:
             opts = self.options()  # G2 with the discrete model is refused here, shown below
             curve = piecewise_input.planar_curve(self.source, self.subnames, opts["samples"])
-            self.fit = piecewise_fit.fit_planar(curve, opts)
-            self.fit_opts = dict(opts)
-            self.show_result()
+            request = piecewise_fit.engine_request(curve.points, opts, curve.closed)
         except ValueError as exc:  # FitInputError, ElasticaError: the user can fix these
             self.show_error(str(exc))
+            return False
         except Exception as exc:  # a bug: report it, keep the panel usable
             App.Console.PrintError(traceback.format_exc())
             self.show_error("unexpected error (details in the report view): %s" % exc)
-        finally:
-            QtGui.QApplication.restoreOverrideCursor()
+            return False
+        self.job_opts, self.job_curve = dict(opts), curve
+        self.job = fit_worker.EngineJob(request, self._job_done, self._job_progress)
+        self.set_busy(True)
+        self.job.start()
+        return True
+
+    @property
+    def busy(self):
+        return self.job is not None
+
+    def set_busy(self, busy):
+        f = self.form
+        for w in (f.progressBar, f.stopButton, f.progressLabel):
+            w.setVisible(busy)
+        f.fitButton.setText("Fit again" if busy else "Fit")
+        if busy:
+            f.progressLabel.setText("Fitting in the background…")
+            f.resultsLabel.setText("")
+            f.segmentTable.setRowCount(0)
+
+    def _job_progress(self, fits, seconds):
+        text = "Fitting in the background… %.0f s" % seconds
+        if fits:
+            text += ", %d single-piece fits tried" % fits
+        self.form.progressLabel.setText(text)
+
+    def _job_done(self, reply):
+        opts, curve, then = self.job_opts, self.job_curve, self.then
+        self.job, self.then = None, None
+        self.set_busy(False)
+        try:
+            if not reply["ok"]:
+                if not reply.get("user_error"):
+                    App.Console.PrintError("Elastica: %s\n" % reply["message"])
+                    raise RuntimeError(reply["message"].strip().splitlines()[-1])
+                raise ValueError(reply["message"])
+            self.fit = piecewise_fit.PlanarPiecewise(curve, reply["result"], opts)
+            self.fit_opts = opts
+            self.show_result()
+        except ValueError as exc:
+            self.show_error(str(exc))
+        except Exception as exc:
+            App.Console.PrintError(traceback.format_exc())
+            self.show_error("unexpected error (details in the report view): %s" % exc)
         self.preview.show(self.fit)
+        if then is not None and self.fit is not None:
+            then()
+
+    def stop(self, *args, quiet=False):
+        """Kill a running fit; the document was never touched by it."""
+        if self.job is None:
+            return
+        job, self.job, self.then = self.job, None, None
+        job.cancel()
+        self.set_busy(False)
+        if not quiet:
+            self.form.resultsLabel.setText("Fit stopped after %.1f s; nothing was changed."
+                                           % job.elapsed())
+
+    def wait(self, timeout=600.0):
+        """Run the event loop until the fit in progress ends (for macros and tests)."""
+        import time
+        end = time.monotonic() + timeout
+        while self.job is not None and time.monotonic() < end:
+            QtGui.QApplication.processEvents(QtCore.QEventLoop.AllEvents, 50)
+            time.sleep(0.01)
         return self.fit is not None
 
-    def current(self):
+    def current(self, then=None):
+        """The fit for the current options, or None: then a fit is started (or one is
+        running) and ``then()`` is called once it succeeds."""
         try:
             opts = self.options()
         except ValueError as exc:
             self.show_error(str(exc))
             return None
-        if not self._same_fit(opts) and not self.refit():
-            return None
-        self.fit.options = opts
-        return self.fit
+        if self.job is None and self._same_fit(opts):
+            self.fit.options = opts
+            return self.fit
+        if self.job is None or self.job_opts != opts:
+            if not self.refit():
+                return None
+        self.then = then
+        return None
 
     def show_result(self):
         fit = self.fit

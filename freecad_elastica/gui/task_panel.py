@@ -94,9 +94,9 @@ class FitTaskPanel:
 
     def accept(self):
         page = self.page
-        fit = page.current()
+        fit = page.current(then=self.accept)
         if fit is None:
-            return False  # the reason is on the page; keep the panel open
+            return False  # the reason is on the page, or a fit runs and OK follows it
         doc = self.source.Document
         try:
             if self.feature is None:

@@ -43,6 +43,15 @@ def panel(name):
     return (forms[0] if forms else None), (boxes[0] if boxes else None)
 
 
+def wait_until(predicate, timeout):
+    import time
+    end = time.monotonic() + timeout
+    while not predicate() and time.monotonic() < end:
+        settle(1)
+        time.sleep(0.02)
+    return bool(predicate())
+
+
 def press(box, which):
     from PySide import QtGui
     box.button(getattr(QtGui.QDialogButtonBox, which)).click()
@@ -82,6 +91,9 @@ def piecewise(doc):
     form.findChild(QtGui.QSpinBox, "samplesBox").setValue(120)
     form.findChild(QtGui.QPushButton, "fitButton").click()
     settle()
+    bar = form.findChild(QtGui.QProgressBar, "progressBar")
+    check("piecewise: fitting in the background", bar.isVisible())
+    check("piecewise: the fit ends", wait_until(lambda: not bar.isVisible(), 300))
     table = form.findChild(QtGui.QTableWidget, "segmentTable")
     rows = table.rowCount()
     check("piecewise: the table lists the pieces", rows >= 2, rows)
@@ -206,7 +218,8 @@ def legacy(doc, feat, rows):
     form, buttons = panel("ElasticaPiecewisePanel")
     check("legacy: piecewise page only", form is not None and box is not None
           and not box.isEnabled())
-    press(buttons, "Ok")
+    press(buttons, "Ok")  # OK fits first if the page holds no fit, then applies it
+    wait_until(lambda: panel("ElasticaPiecewisePanel")[0] is None, 300)
     check("legacy: edit applied", panel("ElasticaPiecewisePanel")[0] is None
           and old.Status.startswith("ok") and old.Pieces == rows, old.Status)
 

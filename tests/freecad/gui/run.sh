@@ -13,7 +13,7 @@ trap 'rm -rf "$home"' EXIT
 HOME=$home XDG_DATA_HOME= "$root/tools/install_addon.sh" >/dev/null
 export HOME="$home" ELASTICA_ROOT="$root" ELASTICA_TEST_OUTPUT="$out" QTWEBENGINE_DISABLE_SANDBOX=1
 failed=0
-for pair in gui_panels:result_panels gui_fit_command:result gui_piecewise_design:result_piecewise_design; do
+for pair in gui_panels:result_panels gui_worker:result_worker gui_fit_command:result gui_piecewise_design:result_piecewise_design; do
     script=${pair%%:*}
     result=${pair#*:}
     status=0

@@ -1,0 +1,139 @@
+"""GUI test of the piecewise fit in the background (run by run.sh).
+
+A 10-pole wavy B-spline at 0.5 mm, G1 (about a minute cold): while it
+fits, a 100 ms timer in the main window keeps firing; Stop, and the
+dialog's Cancel, end the fitting process within 1 s (seen in /proc, not
+taken from the panel) and leave the document and its undo stack as they
+were.  Writes result_worker.json.
+"""
+
+import os
+import sys
+import time
+
+sys.path.insert(0, os.environ["ELASTICA_ROOT"])
+from tests.freecad.gui import guikit  # noqa: E402
+from tests.freecad.gui.guikit import check, panel, settle, wait_until  # noqa: E402
+
+import FreeCAD as App  # noqa: E402
+import FreeCADGui as Gui  # noqa: E402
+
+JOB = b"freecad_elastica.app.engine_job"
+
+
+def jobs():
+    """Pids of running engine jobs (read from /proc: independent of the panel)."""
+    found = []
+    for pid in os.listdir("/proc"):
+        try:
+            with open("/proc/%s/cmdline" % pid, "rb") as f:
+                if JOB in f.read():
+                    found.append(int(pid))
+        except (OSError, ValueError):
+            pass
+    return found
+
+
+def wavy_sketch(doc):
+    import Part
+    poles = [App.Vector(25.0 * i, 15.0 * (-1) ** i, 0) for i in range(10)]
+    curve = Part.BSplineCurve()
+    curve.buildFromPoles(poles)
+    sk = doc.addObject("Sketcher::SketchObject", "Wavy")
+    sk.addGeometry(curve, False)
+    doc.recompute()
+    return sk
+
+
+def state(doc, sk):
+    from tests.freecad import support
+    return (sorted(o.Name for o in doc.Objects), doc.UndoCount, doc.RedoCount,
+            support.sketch_state(sk))
+
+
+class Ticks:
+    """A 100 ms timer of the main window, recording when it fires."""
+
+    def __init__(self):
+        from PySide import QtCore
+        self.times = []
+        self.timer = QtCore.QTimer(Gui.getMainWindow())
+        self.timer.setInterval(100)
+        self.timer.timeout.connect(lambda: self.times.append(time.monotonic()))
+        self.timer.start()
+
+    def largest_gap(self, since):
+        t = [since] + [x for x in self.times if x >= since] + [time.monotonic()]
+        return max(b - a for a, b in zip(t[:-1], t[1:]))
+
+
+def open_panel(doc, sk):
+    from PySide import QtGui
+    guikit.select((sk,))
+    Gui.runCommand("Elastica_FitPiecewise")
+    settle()
+    form, buttons = panel("ElasticaPiecewisePanel")
+    form.findChild(QtGui.QDoubleSpinBox, "toleranceBox").setValue(0.5)
+    form.findChild(QtGui.QSpinBox, "samplesBox").setValue(200)
+    return form, buttons
+
+
+def stop_ends_it(doc, sk, ticks):
+    from PySide import QtGui
+    before = state(doc, sk)
+    form, buttons = open_panel(doc, sk)
+    check("worker: panel open", form is not None)
+    start = time.monotonic()
+    form.findChild(QtGui.QPushButton, "fitButton").click()
+    settle(2)
+    bar = form.findChild(QtGui.QProgressBar, "progressBar")
+    check("worker: busy bar shown", bar.isVisible())
+    wait_until(lambda: False, 5.0)  # the event loop runs; the fit goes on elsewhere
+    running = jobs()
+    check("worker: the fit still runs after 5 s (a long fit)", len(running) == 1, running)
+    gap = ticks.largest_gap(start)
+    check("worker: the 100 ms timer kept firing (largest gap <= 0.3 s)", gap <= 0.3, "%.3f s" % gap)
+    text = form.findChild(QtGui.QLabel, "progressLabel").text()
+    check("worker: progress text", "background" in text and " s" in text, text)
+    guikit.shot("piecewise_fitting.png")
+    stop = time.monotonic()
+    form.findChild(QtGui.QPushButton, "stopButton").click()
+    gone = wait_until(lambda: not jobs(), 1.0)
+    took = time.monotonic() - stop
+    check("worker: Stop ends the fitting process within 1 s", gone and took <= 1.0, "%.3f s" % took)
+    settle()
+    check("worker: panel idle again", not bar.isVisible()
+          and "stopped" in form.findChild(QtGui.QLabel, "resultsLabel").text())
+    check("worker: document and undo stack unchanged after Stop", state(doc, sk) == before)
+    return form, buttons
+
+
+def cancel_ends_it(doc, sk, form, buttons):
+    from PySide import QtGui
+    before = state(doc, sk)
+    form.findChild(QtGui.QPushButton, "fitButton").click()
+    wait_until(lambda: bool(jobs()), 5.0)
+    check("worker: fitting again", len(jobs()) == 1)
+    stop = time.monotonic()
+    guikit.press(buttons, "Cancel")
+    gone = wait_until(lambda: not jobs(), 1.0)
+    took = time.monotonic() - stop
+    check("worker: Cancel ends the fitting process within 1 s", gone and took <= 1.0,
+          "%.3f s" % took)
+    check("worker: Cancel closed the panel", panel("ElasticaPiecewisePanel")[0] is None)
+    check("worker: document and undo stack unchanged after Cancel", state(doc, sk) == before)
+
+
+def main():
+    Gui.activateWorkbench("ElasticaWorkbench")
+    doc = App.newDocument("GuiWorker")
+    doc.UndoMode = 1
+    settle()
+    sk = wavy_sketch(doc)
+    ticks = Ticks()
+    check("worker: no job before", not jobs())
+    form, buttons = stop_ends_it(doc, sk, ticks)
+    cancel_ends_it(doc, sk, form, buttons)
+
+
+guikit.run(main, "result_worker.json")
