@@ -4,7 +4,7 @@ Keep this module's path and the class name ``ElasticaDesign``: saved
 documents name them.  State lives in properties; the design is cheap, so
 every recompute designs again from the linked picks (it follows the edges
 when they move).  After a failed design ``Status`` says why, the numbers
-are 0 and the Shape is empty.
+are 0, the Shape is empty and execute raises (FreeCAD marks the object Invalid).
 """
 
 import FreeCAD as App
@@ -12,7 +12,7 @@ import Part
 
 from . import design_curve
 from .feature_properties import add_missing_properties
-from .errors import FitInputError
+from .errors import FitInputError, RecomputeError
 
 #: (type, name, tooltip, option) of the inputs
 INPUTS = (
@@ -119,7 +119,8 @@ class ElasticaDesign:
                             ("Status", "failed: " + message)):
             if getattr(obj, name) != value:
                 setattr(obj, name, value)
-        App.Console.PrintError("%s: %s\n" % (obj.Label, message))
+        # FreeCAD marks the object Invalid and reports the message
+        raise RecomputeError("%s cannot design: %s" % (obj.Label, message))
 
     # state lives in properties (both spellings, 0.20 and 1.0)
     def __getstate__(self):

@@ -11,7 +11,8 @@ fills k, s0, ell, S, phi, x0, y0; a discrete one (Kind "discrete") fills
 x0, y0, h, phi, z, q, k; the others are 0.  ``k`` = -1 marks a
 circular arc (k = inf, ``Kind`` = "arc"); after a failed fit ``Kind`` is
 "failed", ``Status`` holds the reason, the numbers are 0 and the Shape is
-empty — never inf or NaN.
+empty — never inf or NaN — and ``execute`` raises, so that FreeCAD marks the
+object Invalid (the tree's error mark) with the reason as its status.
 
 ``Mode`` "piecewise" fits a chain of elastica instead (issue 5: open chains
 and closed loops, G0/G1/G2 joins, blade limits): the Shape is one wire of
@@ -24,10 +25,10 @@ serves both modes: piecewise "discrete" fits a chain of discrete elastica
 interpolating its vertices (piecewise_discrete).
 """
 
-import FreeCAD as App
 import Part
 
 from . import edges_in, fitting, piecewise_mode
+from .errors import RecomputeError
 
 MODES = ("single", "piecewise")
 
@@ -230,14 +231,15 @@ class ElasticaFit:
         return link[0], tuple(link[1] or ())
 
     def fail(self, obj, message):
-        """Record a failed fit: empty shape, zero numbers, the reason in Status."""
+        """Record a failed fit (empty shape, zero numbers, the reason in Status), then
+        raise: FreeCAD marks the object Invalid and reports the message."""
         self.fit = None
         obj.Shape = Part.Shape()
         values = _zeros(RESULTS)
         values.update(piecewise_mode.CLEARED)
         values.update(Kind="failed", Status="failed: " + message)
         piecewise_mode.write_values(obj, values)
-        App.Console.PrintError("%s: %s\n" % (obj.Label, message))
+        raise RecomputeError("%s cannot fit: %s" % (obj.Label, message))
 
     # state lives in properties: nothing to serialise (both spellings, 0.20 and 1.0)
     def __getstate__(self):

@@ -144,7 +144,7 @@ class DesignTaskPanel:
                 if self.design.options["start_angle"] is not None:
                     self.feature.StartAngle = self.design.options["start_angle"]
                     self.feature.EndAngle = self.design.options["end_angle"]
-                self.feature.recompute()
+                doc.recompute()  # feature.recompute() would leave it Touched
                 doc.commitTransaction()
         except Exception as exc:
             if self.feature is not None:
@@ -158,7 +158,7 @@ class DesignTaskPanel:
     def reject(self):
         if self.feature is not None:
             self.feature.Document.abortTransaction()
-            self.feature.recompute()
+            self.feature.Document.recompute()
         self.close()
         return True
 

@@ -164,7 +164,7 @@ class SinglePage:
         obj.Proxy.cache = (obj.Proxy.inputs_key(obj, fit.sampled, fit_feature.options_of(obj)), fit)
         obj.ViewObject.ShowComb = self.form.showCombBox.isChecked()
         obj.ViewObject.ShowSourceComb = self.form.showSourceCombBox.isChecked()
-        obj.recompute()
+        obj.Document.recompute()  # obj.recompute() would leave it Touched
 
     def record_macro(self, choice, opts):
         """Macro lines that redo what OK did (recorded, not run again)."""

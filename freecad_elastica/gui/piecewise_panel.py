@@ -308,7 +308,7 @@ class PiecewisePage:
             obj.Mode = "piecewise"
         self.props.set_options(obj, fit.options)
         obj.Proxy.adopt_pieces(obj, fit)
-        obj.recompute()
+        obj.Document.recompute()  # obj.recompute() would leave it Touched
 
     def record_macro(self, choice, opts):
         record = getattr(Gui, "doCommandSkip", None) or (lambda line: App.Console.PrintLog(line + "\n"))

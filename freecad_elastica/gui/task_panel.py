@@ -130,7 +130,7 @@ class FitTaskPanel:
     def reject(self):
         if self.feature is not None:
             self.source.Document.abortTransaction()
-            self.feature.recompute()
+            self.source.Document.recompute()  # feature.recompute() would leave it Touched
         self.close()
         return True
 

@@ -1,6 +1,7 @@
 """What the view providers of the three parametric features share: icon, edit on double-click.
 
-Subclasses set ``ICON`` and ``MENU_TEXT`` and implement ``open_panel(obj)``.
+Subclasses set ``ICON`` and ``MENU_TEXT`` and implement ``open_panel(obj)``;
+a failed recompute's Status goes to the status bar (``report_status``).
 State lives in the objects' properties, so the proxies pickle to nothing
 (both spellings: ``__getstate__`` for 1.0, ``dumps`` for 0.20).
 """
@@ -20,6 +21,16 @@ def source_link(obj):
     return src[0], list(src[1] or ())
 
 
+def report_status(obj):
+    """A failed recompute also says why in the status bar (the tree shows the error mark)."""
+    status = str(getattr(obj, "Status", ""))
+    if status.startswith("failed"):
+        from PySide import QtCore
+        text = "%s %s" % (obj.Label, status)
+        # after the recompute: FreeCAD's own "Recompute failed!" would replace it
+        QtCore.QTimer.singleShot(0, lambda: Gui.getMainWindow().statusBar().showMessage(text, 15000))
+
+
 class EditableViewProvider:
     ICON = ""
     MENU_TEXT = "Edit"
@@ -31,7 +42,8 @@ class EditableViewProvider:
         return resources.icon(self.ICON)
 
     def updateData(self, obj, prop):
-        return None
+        if prop == "Status":
+            report_status(obj)
 
     def onChanged(self, vobj, prop):
         return None

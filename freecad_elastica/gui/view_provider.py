@@ -8,7 +8,7 @@ import FreeCADGui as Gui
 
 from ..app import comb, edges_in, piecewise_input
 from . import coin_lines
-from .view_base import EditableViewProvider, source_link
+from .view_base import EditableViewProvider, report_status, source_link
 
 FIT_COLOR = (0.1, 0.4, 0.85)
 COMB_COLOR = (0.85, 0.4, 0.1)
@@ -51,6 +51,8 @@ class ViewProviderElasticaFit(EditableViewProvider):
     def updateData(self, obj, prop):
         if prop in ("Shape", "Status"):
             self.redraw_combs(obj)
+        if prop == "Status":
+            report_status(obj)
 
     def onChanged(self, vobj, prop):
         if prop in ("ShowComb", "ShowSourceComb", "CombScale", "CombTeeth", "Visibility"):

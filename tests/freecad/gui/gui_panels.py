@@ -2,7 +2,8 @@
 
 Forms come back with the widget types their .ui files declare, however
 often panels open and close (the stale-wrapper flake of design_panel's
-endAngleBox).  Writes result_panels.json.
+endAngleBox); a feature that cannot recompute shows FreeCAD's error state
+and says why in the status bar.  Writes result_panels.json.
 """
 
 import os
@@ -59,12 +60,32 @@ def wrapper_types(cycles=40):
           not wrong, wrong[:5])
 
 
+def failure_shown(doc):
+    """A feature that cannot recompute: error state, Status, and the status bar say why."""
+    import freecad_elastica
+    from tests.freecad import support
+    sk = support.bezier_sketch(doc)
+    feat = freecad_elastica.make_fit(sk)
+    doc.recompute()
+    settle()
+    check("failure: fit ok first", feat.isValid() and feat.Status.startswith("ok"), feat.Status)
+    sk.delGeometry(0)
+    doc.recompute()
+    settle()
+    bar = Gui.getMainWindow().statusBar().currentMessage()
+    check("failure: error state", "Invalid" in feat.State and not feat.isValid(), feat.State)
+    check("failure: Status says why", "no edges" in feat.Status, feat.Status)
+    check("failure: the status bar says why", feat.Label in bar and "no edges" in bar, bar)
+    guikit.shot("failed_feature.png")
+
+
 def main():
     import FreeCAD as App
     Gui.activateWorkbench("ElasticaWorkbench")
-    App.newDocument("GuiPanels")
+    doc = App.newDocument("GuiPanels")
     settle()
     wrapper_types()
+    failure_shown(doc)
 
 
 guikit.run(main, "result_panels.json")

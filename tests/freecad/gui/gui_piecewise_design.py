@@ -65,6 +65,10 @@ def select(*picks):
     settle()
 
 
+def touched(doc):
+    return [o.Name for o in doc.Objects if "Touched" in o.State or "Invalid" in o.State]
+
+
 def angle(v):
     return math.atan2(v.y, v.x)
 
@@ -176,6 +180,7 @@ def edit_modes(doc, feat, rows):
     check("mode: OK in single mode", feat.Mode == "single" and feat.Kind != "piecewise"
           and feat.Pieces == 0 and len(feat.Shape.Edges) == 1, (feat.Mode, feat.Kind, feat.Status))
     check("mode: the edit is one undo step", doc.UndoCount == undo + 1, doc.UndoCount - undo)
+    check("mode: nothing left Touched after OK", not touched(doc), touched(doc))
     # back to piecewise: the pieces are still known, the table shows without fitting
     Gui.ActiveDocument.setEdit(feat.Name, 0)
     settle()
@@ -187,6 +192,7 @@ def edit_modes(doc, feat, rows):
     press(buttons, "Ok")
     check("mode: OK in piecewise mode", feat.Mode == "piecewise" and feat.Pieces == rows
           and len(feat.Shape.Edges) == rows, (feat.Mode, feat.Status))
+    check("mode: nothing Touched after OK (piecewise)", not touched(doc), touched(doc))
     doc.undo()
     doc.recompute()
     check("mode: undo goes back to single", feat.Mode == "single" and feat.Pieces == 0,
@@ -272,6 +278,7 @@ def between_ends(doc):
     wire = [w for w in feat.Shape.SubShapes if w.ShapeType == "Wire"]
     check("design: edit applied", feat.N == 12 and wire and len(wire[0].Edges) == 13,
           (feat.N, len(wire[0].Edges) if wire else None))
+    check("design: nothing Touched after OK", not touched(doc), touched(doc))
     sk.movePoint(0, 2, App.Vector(10, 5, 0))
     doc.recompute()
     v = feat.Shape.Vertexes
