@@ -15,6 +15,56 @@ from PySide import QtCore, QtGui
 from ..app import api, edges_in, fit_feature, fitting
 from . import preview, resources
 
+#: what the results mean, shown as the results' tooltip
+RESULTS_TIP = (
+    "<b>largest distance to your curve</b>: the farthest of your curve's samples from the fit<br>"
+    "<b>B-spline within</b>: how far the written B-spline may be from the exact elastica<br>"
+    "<b>k</b>: the elliptic modulus, the elastica's shape (k &lt; 1 bends both ways, "
+    "k &gt; 1 one way, k = 1 a single loop)<br>"
+    "<b>s₀, ℓ, S, φ, x₀, y₀</b>: where the curve starts and how long it runs on the "
+    "basic elastica, its scale, rotation and position (Brander et al.)<br>"
+    "<b>R1</b>: how far your curve's curvature is from an affine function of position "
+    "(0 for an exact elastica; measured on your curve, before fitting)<br>"
+    "<b>R2</b>, <b>R3</b>: how well the start's tangent and phase relations hold "
+    "(Brander et al. §4; before fitting)<br>"
+    "<b>R4</b>: the fit's normalised distance from your curve, √(2F/L³): "
+    "0.001 is about 0.1 % of the length")
+
+
+def results_table(rows):
+    """Rows of (name, value) as the panel's HTML table; a name in ``<b>`` stands out."""
+    body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (a, html.escape(b)) for a, b in rows)
+    return "<table>%s</table>" % body
+
+
+def result_rows(v, tolerance):
+    """The fit's values (PlanarFit.values()) as rows in the designer's words, with units."""
+    import math
+    kind = v["Kind"]
+    discrete = kind == "discrete"
+    rows = [("<b>largest distance to your curve</b>", "%.3g mm" % v["FitDistance"])]
+    if discrete:
+        rows.append(("B-spline within", "%.2g mm of the polyline" % v["Deviation"]))
+    else:
+        rows.append(("B-spline within", "%.2g mm of the elastica (tolerance %g mm)"
+                     % (v["Deviation"], tolerance)))
+    rows.append(("length", "%.6g mm" % v["Length"]))
+    shape = {"arc": "circular arc", "line": "straight line"}.get(kind)
+    rows.append(("kind", shape or "%s, k = %.6g" % ("discrete elastica" if discrete else
+                                                     "elastica", v["k"])))
+    if discrete:
+        rows += [("link h", "%.6g mm" % v["h"]), ("z, q", "%.6g, %.6g" % (v["z"], v["q"]))]
+    else:
+        rows += [("s₀, ℓ", "%.6g, %.6g" % (v["s0"], v["ell"])), ("scale S", "%.6g mm" % v["S"])]
+    rows += [("rotation φ", "%.4f° (%.6g rad)" % (math.degrees(v["phi"]), v["phi"])),
+             ("position x₀, y₀", "%.6g, %.6g mm" % (v["x0"], v["y0"])),
+             ("R1, R2, R3 (before fitting)", "%.2e, %.2e, %.2e" % (v["R1"], v["R2"], v["R3"])),
+             ("R4 (the fit)", "%.2e" % v["R4"]),
+             ("optimiser", ("converged in %d iterations" if v["Converged"] else
+                            "stopped after %d iterations, not converged") % v["Iterations"])]
+    return rows
+
+
 #: options that change the fit itself (not only how it is written)
 FIT_KEYS = ("model", "samples", "tolerance", "fix_endpoints", "fix_tangents", "segments", "max_iter")
 
@@ -122,24 +172,8 @@ class SinglePage:
 
     def show_result(self):
         v = self.fit.values()
-        k = "∞ (circular arc)" if v["Kind"] == "arc" else "%.6g" % v["k"]
-        discrete = v["Kind"] == "discrete"
-        rows = [("kind", v["Kind"]), ("k", k)]
-        if discrete:
-            rows += [("h", "%.6g mm" % v["h"]), ("z", "%.6g" % v["z"]), ("q", "%.6g" % v["q"])]
-        else:
-            rows += [("s0", "%.6g" % v["s0"]), ("ℓ", "%.6g" % v["ell"]), ("S", "%.6g mm" % v["S"])]
-        rows += [("φ", "%.6g rad" % v["phi"]), ("x0, y0", "%.6g, %.6g mm" % (v["x0"], v["y0"])),
-                 ("length", "%.6g mm" % v["Length"])]
-        rows += [(r, "%.3e" % v[r]) for r in ("R1", "R2", "R3", "R4")]
-        spline = ("B-spline vs polyline", "%.3e mm" % v["Deviation"]) if discrete else \
-            ("B-spline deviation", "%.3e mm (tolerance %.3g)" % (v["Deviation"],
-                                                                 self.fit.options["tolerance"]))
-        rows += [("samples → fit", "%.3e mm" % v["FitDistance"]), spline,
-                 ("iterations", "%d%s" % (v["Iterations"], "" if v["Converged"] else " (not converged)"))]
-        body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (html.escape(a), html.escape(b))
-                       for a, b in rows)
-        self.form.resultsLabel.setText("<table>%s</table>" % body)
+        self.form.resultsLabel.setText(results_table(result_rows(v, self.fit.options["tolerance"])))
+        self.form.resultsLabel.setToolTip(RESULTS_TIP)
 
     def show_error(self, message):
         App.Console.PrintError("Elastica: %s\n" % message)

@@ -29,6 +29,19 @@ from . import coin_lines, fit_worker, resources
 #: table columns shown (the export writes all of them)
 SHOWN = ("index", "length", "k", "start_angle_deg", "end_angle_deg", "min_bend_radius",
          "inflection", "max_deviation")
+#: their headers and header tooltips (the CSV export keeps the table's own keys)
+HEADERS = ("#", "length (mm)", "k", "start (°)", "end (°)", "min bend radius (mm)",
+           "inflection", "largest distance (mm)")
+HEADER_TIPS = ("Piece number, from the start of your curve",
+               "Arc length of the piece",
+               "Elliptic modulus: the piece's shape (∞ for a circular arc)",
+               "Direction at the piece's start, from the sketch's x axis",
+               "Direction at the piece's end, from the sketch's x axis",
+               "Smallest radius of curvature along the piece (the tightest bend)",
+               "Whether the piece changes its bending side inside",
+               "Farthest distance of your curve from this piece")
+CONTINUITY_WORDS = {"G0": "G0: pieces share their ends", "G1": "G1: shared ends and tangents",
+                    "G2": "G2: shared ends, tangents and curvature"}
 COLORS = ((0.1, 0.4, 0.85), (0.1, 0.6, 0.3))
 
 
@@ -103,6 +116,7 @@ class PiecewisePage:
         self.model_box.setToolTip("discrete: Graiff Zurita-Kajiwara pieces (G0 or G1), "
                                   "each written as a B-spline through its vertices")
         self.form.fitGroup.layout().insertRow(2, "Model", self.model_box)
+        resources.fit_narrow(self.form)
 
     # shown and hidden by the panel's mode box
     def activate(self):
@@ -246,20 +260,22 @@ class PiecewisePage:
     def show_result(self):
         fit = self.fit
         r = fit.result
-        rows = [("pieces", "%d%s" % (len(r.segments), " (closed loop)" if fit.closed else "")),
-                ("continuity", r.continuity),
-                ("max deviation", "%.3e mm (tolerance %.3g)" % (r.max_distance,
-                                                                fit.options["tolerance"])),
-                ("B-splines vs pieces", "%.3e mm" % max(fit.deviations)),
-                ("status", "converged" if r.converged else "not converged: " + r.message)]
-        body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (html.escape(a), html.escape(b))
-                       for a, b in rows)
+        rows = [("<b>largest distance to your curve</b>", "%.3g mm (tolerance %g mm)"
+                 % (r.max_distance, fit.options["tolerance"])),
+                ("pieces", "%d%s" % (len(r.segments), " (closed loop)" if fit.closed else "")),
+                ("joins", CONTINUITY_WORDS.get(r.continuity, r.continuity)),
+                ("B-splines within", "%.2g mm of the pieces" % max(fit.deviations)),
+                ("status", "within the tolerance and limits" if r.converged
+                 else "not converged: " + r.message)]
+        body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (a, html.escape(b)) for a, b in rows)
         self.form.resultsLabel.setText("<table>%s</table>" % body)
         table = piecewise_api.segment_table(fit)
         widget = self.form.segmentTable
         widget.clear()
         widget.setColumnCount(len(SHOWN))
-        widget.setHorizontalHeaderLabels(list(SHOWN))
+        widget.setHorizontalHeaderLabels(list(HEADERS))
+        for j, tip in enumerate(HEADER_TIPS):
+            widget.horizontalHeaderItem(j).setToolTip(tip)
         widget.setRowCount(len(table.rows))
         for i, row in enumerate(table.rows):
             for j, col in enumerate(SHOWN):

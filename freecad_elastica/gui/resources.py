@@ -44,4 +44,21 @@ def load_ui(name):
         device.close()
     if form is None:
         raise OSError("cannot load %s" % ui_file(name))
+    fit_narrow(form)
     return form
+
+
+#: characters a combo box needs at least (longer entries are elided, shown in full when open)
+COMBO_CHARS = 10
+
+
+def fit_narrow(form):
+    """Let ``form`` shrink to the Combo View's default width (about 270 px): form
+    rows put a field under its label when both do not fit, and combo boxes do not
+    ask for the width of their longest entry."""
+    from PySide import QtGui
+    for layout in form.findChildren(QtGui.QFormLayout):
+        layout.setRowWrapPolicy(QtGui.QFormLayout.WrapLongRows)
+    for box in form.findChildren(QtGui.QComboBox):
+        box.setSizeAdjustPolicy(QtGui.QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        box.setMinimumContentsLength(COMBO_CHARS)

@@ -79,7 +79,8 @@ def main():
     form, buttons = panel_widgets()
     check("task panel open", form is not None and buttons is not None)
     text = form.findChild(__import__("PySide").QtGui.QLabel, "resultsLabel").text()
-    check("panel shows deviation and residuals", "B-spline deviation" in text and "R4" in text, text[:80])
+    check("panel shows the distance to the curve, in mm, and the residuals",
+          "largest distance to your curve" in text and " mm" in text and "R4" in text, text[:80])
     form.findChild(__import__("PySide").QtGui.QCheckBox, "showCombBox").setChecked(True)
     settle()
     os.makedirs(OUT, exist_ok=True)

@@ -12,7 +12,7 @@ import xml.etree.ElementTree as ET
 
 sys.path.insert(0, os.environ["ELASTICA_ROOT"])
 from tests.freecad.gui import guikit  # noqa: E402
-from tests.freecad.gui.guikit import check, settle  # noqa: E402
+from tests.freecad.gui.guikit import check, settle, wait_until  # noqa: E402
 
 import FreeCADGui as Gui  # noqa: E402
 
@@ -79,12 +79,103 @@ def failure_shown(doc):
     guikit.shot("failed_feature.png")
 
 
+_HELD = []
+#: the Combo View's default width in FreeCAD 0.20 (px)
+COMBO_WIDTH = 270
+INPUTS = ("QAbstractButton", "QAbstractSpinBox", "QComboBox", "QAbstractItemView")
+
+
+def narrow_combo_view():
+    from PySide import QtCore, QtGui
+    mw = Gui.getMainWindow()
+    dock = mw.findChild(QtGui.QDockWidget, "Combo View")
+    mw.resizeDocks([dock], [COMBO_WIDTH], QtCore.Qt.Horizontal)
+    settle()
+    return dock
+
+
+def fits_and_explains(name, form):
+    """The form shown in the task view of a 270 px Combo View: nothing clipped, no
+    horizontal scrolling, a tooltip on every input."""
+    from PySide import QtGui
+    settle(5)
+    area = form.parentWidget()
+    while area is not None and not isinstance(area, QtGui.QScrollArea):
+        area = area.parentWidget()
+    room = area.viewport().width()
+    # freeing the scroll area's wrapper here would also invalidate the form's (Shiboken
+    # drops the wrappers it sees as its children): keep it for the rest of the run
+    _HELD.append(area)
+    check("%s: Combo View about %d px wide" % (name, COMBO_WIDTH), room <= COMBO_WIDTH, room)
+    need = form.minimumSizeHint().width()
+    check("%s: the form's minimum width fits" % name, need <= room, (need, room))
+    check("%s: no horizontal scroll bar" % name, not area.horizontalScrollBar().isVisible())
+    clipped = []
+    for w in form.findChildren(QtGui.QWidget):
+        if w.isVisible() and w.objectName() and not w.objectName().startswith("qt_"):
+            right = w.mapTo(area.viewport(), w.rect().topRight()).x()
+            if right > room or w.width() < min(w.minimumSizeHint().width(), room):
+                clipped.append((w.objectName(), right, w.width(), w.minimumSizeHint().width()))
+    check("%s: no widget clipped or squeezed" % name, not clipped, clipped[:6])
+    bare = [w.objectName() for cls in INPUTS for w in form.findChildren(getattr(QtGui, cls))
+            if w.isVisible() and w.objectName() and not w.objectName().startswith("qt_")
+            and not w.toolTip().strip()]
+    check("%s: every input has a tooltip" % name, not bare, bare)
+    guikit.shot("panel_%s_270px.png" % name)
+
+
+def panels_at_default_width(doc):
+    from PySide import QtGui
+    from tests.freecad import support
+    from tests.freecad.test_design import two_edge_sketch
+    from tests.freecad.test_piecewise import s_arcs_sketch
+    narrow_combo_view()
+    sk = support.bezier_sketch(doc, name="Narrow")
+    doc.recompute()
+    guikit.select((sk,))
+    Gui.runCommand("Elastica_FitElastica")
+    settle()
+    form, buttons = guikit.panel("ElasticaTaskPanel")
+    fits_and_explains("fit", form)
+    results = guikit.visible("QLabel", "resultsLabel")[0]  # the shown page's
+    text, tip = results.text(), results.toolTip()
+    check("fit: results in words, with units", "largest distance to your curve" in text
+          and " mm" in text and "°" in text, text[:100])
+    check("fit: R1-R4 explained", all(r in tip for r in ("R1", "R2", "R3", "R4")), tip[:60])
+    guikit.press(buttons, "Cancel")
+    arcs = s_arcs_sketch(doc)
+    guikit.select((arcs,))
+    Gui.runCommand("Elastica_FitPiecewise")
+    settle()
+    form, buttons = guikit.panel("ElasticaTaskPanel")
+    page, _ = guikit.panel("ElasticaPiecewisePanel")
+    page.findChild(QtGui.QPushButton, "fitButton").click()
+    bar = page.findChild(QtGui.QProgressBar, "progressBar")
+    wait_until(lambda: not bar.isVisible(), 300)
+    fits_and_explains("piecewise", form)
+    table = page.findChild(QtGui.QTableWidget, "segmentTable")
+    heads = [table.horizontalHeaderItem(j).text() for j in range(table.columnCount())]
+    check("piecewise: table headers with units", "length (mm)" in heads
+          and "min bend radius (mm)" in heads and "start (°)" in heads, heads)
+    check("piecewise: header tooltips", all(table.horizontalHeaderItem(j).toolTip()
+                                            for j in range(table.columnCount())))
+    guikit.press(buttons, "Cancel")
+    ends = two_edge_sketch(doc)
+    guikit.select((ends, "Edge1"), (ends, "Edge2"))
+    Gui.runCommand("Elastica_BetweenEnds")
+    settle()
+    form, buttons = guikit.panel("ElasticaDesignPanel")
+    fits_and_explains("design", form)
+    guikit.press(buttons, "Cancel")
+
+
 def main():
     import FreeCAD as App
     Gui.activateWorkbench("ElasticaWorkbench")
     doc = App.newDocument("GuiPanels")
     settle()
     wrapper_types()
+    panels_at_default_width(doc)
     failure_shown(doc)
 
 
