@@ -27,32 +27,32 @@ interpolating its vertices (piecewise_discrete).
 
 import Part
 
-from . import edges_in, fitting, piecewise_mode
+from . import edges_in, fitting, piecewise_mode, property_layout
 from .errors import RecomputeError
 
 MODES = ("single", "piecewise")
 
 #: (type, name, group, tooltip) of the inputs
 INPUTS = (
-    ("App::PropertyLinkSub", "Source", "Elastica",
+    ("App::PropertyLinkSub", "Source", "Fit",
      "Sketch or shape to fit, with the edges used (none = every edge of a sketch)"),
-    ("App::PropertyEnumeration", "Mode", "Elastica",
+    ("App::PropertyEnumeration", "Mode", "Fit",
      "single: one elastica; piecewise: a chain of elastica joined G0/G1/G2 within "
      "FitTolerance (open chains and closed loops)"),
-    ("App::PropertyEnumeration", "Model", "Elastica",
+    ("App::PropertyEnumeration", "Model", "Fit",
      "continuous elastica (Brander et al.) or discrete elastica (Graiff Zurita-Kajiwara)"),
-    ("App::PropertyBool", "FixEndpoints", "Elastica", "The elastica passes through the source's end points"),
-    ("App::PropertyBool", "FixTangents", "Elastica", "The elastica keeps the source's end tangent directions"),
-    ("App::PropertyInteger", "Samples", "Elastica", "Points sampled by arc length along the source"),
-    ("App::PropertyInteger", "Segments", "Elastica", "Discrete model: number of segments (0 = automatic)"),
-    ("App::PropertyInteger", "MaxIterations", "Elastica", "Iteration limit of the optimiser (0 = default)"),
-    ("App::PropertyFloat", "Tolerance", "Elastica",
-     "Largest distance (mm) of the B-spline Shape (of each piece) from the exact elastica"),
+    ("App::PropertyBool", "FixEndpoints", "Fit", "The elastica passes through the source's end points"),
+    ("App::PropertyBool", "FixTangents", "Fit", "The elastica keeps the source's end tangent directions"),
+    ("App::PropertyInteger", "Samples", "Fit", "Points sampled by arc length along the source"),
+    ("App::PropertyInteger", "Segments", "Fit", "Discrete model: number of segments (0 = automatic)"),
+    ("App::PropertyInteger", "MaxIterations", "Fit", "Iteration limit of the optimiser (0 = default)"),
+    ("App::PropertyLength", "Tolerance", "Fit",
+     "Largest distance of the B-spline Shape (of each piece) from the exact elastica"),
 )
 #: the piecewise mode's inputs (Samples and Tolerance are shared with the single mode)
 PIECEWISE = piecewise_mode.PiecewiseProperties((
-    ("App::PropertyFloat", "FitTolerance",
-     "Piecewise: largest distance (mm) of the chain from the source", "tolerance"),
+    ("App::PropertyLength", "FitTolerance",
+     "Piecewise: largest distance of the chain from the source", "tolerance"),
     ("App::PropertyEnumeration", "Continuity",
      "Piecewise: G0 shared points, G1 and tangents, G2 and curvature", "continuity"),
     ("App::PropertyBool", "HoldEnds",
@@ -61,7 +61,7 @@ PIECEWISE = piecewise_mode.PiecewiseProperties((
      "Piecewise blade limit: no piece may change its bending side", "no_inflection"),
     ("App::PropertyFloat", "MaxCurvature",
      "Piecewise blade limit: largest |curvature| (1/mm), 0 = none", "max_curvature"),
-    ("App::PropertyFloat", "MaxLength", "Piecewise blade limit: longest piece (mm), 0 = none",
+    ("App::PropertyLength", "MaxLength", "Piecewise blade limit: longest piece, 0 = none",
      "max_length"),
     ("App::PropertyInteger", "MaxSegments", "Piecewise: most pieces the fit may use",
      "max_segments"),
@@ -70,8 +70,8 @@ PIECEWISE = piecewise_mode.PiecewiseProperties((
      "piecewise discrete joins are G0 or G1", "model"),
     ("App::PropertyInteger", "Samples", "Points sampled by arc length along the source",
      "samples"),
-    ("App::PropertyFloat", "Tolerance",
-     "Largest distance (mm) of each piece's B-spline from its elastica", "spline_tolerance"),
+    ("App::PropertyLength", "Tolerance",
+     "Largest distance of each piece's B-spline from its elastica", "spline_tolerance"),
 ))
 #: (type, name, tooltip) of the read-only results
 RESULTS = (
@@ -88,16 +88,52 @@ RESULTS = (
     ("App::PropertyFloat", "z", "Discrete model: elliptic step per unit length; 0 otherwise"),
     ("App::PropertyFloat", "q", "Discrete model: elliptic phase; 0 otherwise"),
     ("App::PropertyFloat", "Length", "Arc length of the fitted curve (mm)"),
-    ("App::PropertyFloat", "R1", "Residual R1 of the initial guess"),
-    ("App::PropertyFloat", "R2", "Residual R2 of the initial guess"),
-    ("App::PropertyFloat", "R3", "Residual R3 of the initial guess"),
-    ("App::PropertyFloat", "R4", "Normalised L2 distance R4 of the fitted curve"),
-    ("App::PropertyFloat", "Deviation", "Largest distance (mm) of the Shape from the fitted curve"),
-    ("App::PropertyFloat", "FitDistance", "Largest distance (mm) of the samples from the fitted curve"),
+    ("App::PropertyFloat", "R1", "Before fitting: how far the source's curvature is from an "
+     "affine function of position (0 for an exact elastica; Brander et al. §4)"),
+    ("App::PropertyFloat", "R2", "Before fitting: residual of the start's tangent relation "
+     "(Brander et al. (3.3), (3.5))"),
+    ("App::PropertyFloat", "R3", "Before fitting: residual of the start's phase s0, ell "
+     "(Brander et al. (3.9))"),
+    ("App::PropertyFloat", "R4", "The fit's normalised distance from the source, sqrt(2F/L^3): "
+     "0.001 is about 0.1 % of the length"),
+    ("App::PropertyLength", "Deviation", "Largest distance of the Shape from the fitted curve"),
+    ("App::PropertyLength", "FitDistance", "Largest distance of the samples from the fitted "
+     "curve: the distance to your curve"),
     ("App::PropertyInteger", "Iterations", "Iterations the optimiser used"),
     ("App::PropertyBool", "Converged", "The optimiser reported convergence"),
     ("App::PropertyString", "Status", "ok, or why the last fit failed"),
 )
+#: Tolerances and distances are lengths with a unit (the property editor shows "1.00 µm"
+#: for 0.001); the curve's parameters and Length stay plain floats in mm, since scripts
+#: compute with them (a length property reads as a Quantity, which refuses ``q - 1.0``).
+#: what applies in which mode and model (the property editor hides the rest)
+PIECEWISE_ONLY = ("FitTolerance", "Continuity", "HoldEnds", "NoInflection", "MaxCurvature",
+                  "MaxLength", "MaxSegments", "Pieces", "Closed", "MaxDistance", "SegmentTable")
+SINGLE_ONLY = ("FixEndpoints", "FixTangents", "MaxIterations", "k", "phi", "x0", "y0",
+               "R1", "R2", "R3", "R4", "Iterations")
+SINGLE_CONTINUOUS = ("s0", "ell", "S")
+SINGLE_DISCRETE = ("Segments", "h", "z", "q")
+RESULT_NAMES = tuple(name for _, name, _ in RESULTS) + tuple(
+    name for _, name, _ in piecewise_mode.PIECEWISE_RESULTS)
+
+
+def lay_out(obj):
+    """Groups Fit, Piecewise and Result; hide what does not apply to the Mode and Model."""
+    property_layout.regroup(obj, dict(
+        [(name, "Fit") for _, name, _, _ in INPUTS]
+        + [(name, "Piecewise") for _, name, _, _ in PIECEWISE.inputs
+           if name not in ("Model", "Samples", "Tolerance")]
+        + [(name, "Result") for name in RESULT_NAMES]))
+    if "Mode" not in obj.PropertiesList or "Model" not in obj.PropertiesList:
+        return  # still being built
+    piecewise, discrete = obj.Mode == "piecewise", obj.Model == "discrete"
+    shown = {name: piecewise for name in PIECEWISE_ONLY}
+    shown.update((name, not piecewise) for name in SINGLE_ONLY)
+    shown.update((name, not piecewise and not discrete) for name in SINGLE_CONTINUOUS)
+    shown.update((name, not piecewise and discrete) for name in SINGLE_DISCRETE)
+    property_layout.show(obj, shown, read_only=RESULT_NAMES)
+
+
 #: property name -> fitting option name
 OPTION_OF = {"Model": "model", "FixEndpoints": "fix_endpoints", "FixTangents": "fix_tangents",
              "Samples": "samples", "Segments": "segments", "MaxIterations": "max_iter",
@@ -123,6 +159,8 @@ def ensure_properties(obj):
             obj.addProperty(typ, name, "Result", tip)
         obj.setEditorMode(name, 1)  # read-only in the property editor
     PIECEWISE.ensure(obj)
+    property_layout.retype(obj, property_layout.unit_types(INPUTS + RESULTS))
+    lay_out(obj)
 
 
 def options_of(obj, **extra):
@@ -166,6 +204,13 @@ class ElasticaFit:
 
     def mode(self, obj):
         return obj.Mode
+
+    def onChanged(self, obj, prop):
+        if prop in ("Mode", "Model") and "Restore" not in obj.State:
+            self.lay_out(obj)
+
+    def lay_out(self, obj):
+        lay_out(obj)
 
     def execute(self, obj):
         if self.mode(obj) == "piecewise":

@@ -62,3 +62,6 @@ class ElasticaPiecewise(ElasticaFit):
 
     def mode(self, obj):
         return "piecewise"
+
+    def lay_out(self, obj):
+        return None  # one mode, its own groups

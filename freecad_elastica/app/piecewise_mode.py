@@ -18,7 +18,7 @@ import json
 
 import numpy as np
 
-from . import piecewise_discrete, piecewise_fit, piecewise_input
+from . import piecewise_discrete, piecewise_fit, piecewise_input, property_layout
 from .errors import FitInputError
 from .feature_properties import add_missing_properties
 
@@ -26,8 +26,8 @@ from .feature_properties import add_missing_properties
 PIECEWISE_RESULTS = (
     ("App::PropertyInteger", "Pieces", "Number of elastica pieces (piecewise mode)"),
     ("App::PropertyBool", "Closed", "The source is a closed loop (piecewise mode)"),
-    ("App::PropertyFloat", "MaxDistance", "Largest distance (mm) of a piece from the source"),
-    ("App::PropertyFloat", "Deviation", "Largest distance (mm) of a B-spline from its piece"),
+    ("App::PropertyLength", "MaxDistance", "Largest distance of a piece from the source"),
+    ("App::PropertyLength", "Deviation", "Largest distance of a B-spline from its piece"),
     ("App::PropertyBool", "Converged", "Every piece meets the tolerance and the limits"),
     ("App::PropertyString", "Status", "ok, or why the last fit failed"),
     ("App::PropertyString", "SegmentTable", "The segment table for fabrication (JSON)"),
@@ -51,6 +51,7 @@ class PiecewiseProperties:
         add_missing_properties(obj, self.inputs, PIECEWISE_RESULTS, piecewise_fit.DEFAULTS, {
             "Continuity": (piecewise_fit.CONTINUITIES, "continuity"),
             "Model": (piecewise_fit.MODELS, "model")})
+        property_layout.retype(obj, property_layout.unit_types(self.inputs + PIECEWISE_RESULTS))
         for name in ("PiecesData", "InputsKey"):
             obj.setEditorMode(name, 2)  # hidden: the proxy's memory
 

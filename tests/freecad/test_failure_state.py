@@ -42,7 +42,7 @@ class FailureStateTest(support.DocTestCase):
         feat = freecad_elastica.make_piecewise_fit(sk, tolerance=0.05)
         self.doc.recompute()
         self.assert_recovered(feat)
-        feat.FitTolerance = -1.0  # the property editor lets a user type this
+        feat.FitTolerance = 0.0  # the property editor lets a user type this
         self.doc.recompute()
         self.assert_failed(feat, "tolerance")
 

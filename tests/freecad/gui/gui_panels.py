@@ -169,6 +169,51 @@ def panels_at_default_width(doc):
     guikit.press(buttons, "Cancel")
 
 
+def editor_rows():
+    """(name, value) text of every row of the visible property editors."""
+    from PySide import QtGui
+    rows = []
+    for view in guikit.visible("QTreeView"):
+        model = view.model()
+        if model is None or model.columnCount() < 2:
+            continue
+
+        def walk(parent):
+            for r in range(model.rowCount(parent)):
+                name, value = model.index(r, 0, parent), model.index(r, 1, parent)
+                rows.append((str(model.data(name) or ""), str(model.data(value) or "")))
+                walk(name)
+        walk(view.rootIndex())
+    return rows
+
+
+def property_editor_units(doc):
+    """The property editor shows lengths with their unit, in groups, and hides what
+    does not apply (a single fit: no piecewise options)."""
+    from PySide import QtGui
+    import freecad_elastica
+    from tests.freecad import support
+    feat = freecad_elastica.make_fit(support.bezier_sketch(doc, name="Units"))
+    doc.recompute()
+    tabs = [t for t in guikit.visible("QTabWidget") if t.count() >= 2]
+    for t in tabs:
+        for i in range(t.count()):
+            if t.tabText(i) == "Model":
+                t.setCurrentIndex(i)
+    guikit.select((feat,))
+    settle(5)
+    rows = dict(editor_rows())
+    check("editor: Tolerance shown with its unit", "µm" in rows.get("Tolerance", ""),
+          rows.get("Tolerance"))
+    check("editor: distance to the curve in mm", rows.get("Fit Distance", "").endswith("mm"),
+          rows.get("Fit Distance"))
+    check("editor: groups Fit and Result", "Fit" in rows and "Result" in rows,
+          [k for k in rows if k in ("Fit", "Piecewise", "Result", "Elastica")])
+    check("editor: piecewise options hidden in single mode", "FitTolerance" not in rows
+          and "Piecewise" not in rows)
+    guikit.shot("property_editor_units.png")
+
+
 def main():
     import FreeCAD as App
     Gui.activateWorkbench("ElasticaWorkbench")
@@ -176,6 +221,7 @@ def main():
     settle()
     wrapper_types()
     panels_at_default_width(doc)
+    property_editor_units(doc)
     failure_shown(doc)
 
 
