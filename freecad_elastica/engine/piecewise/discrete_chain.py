@@ -171,13 +171,13 @@ def _input_samples(points, closed):
 def _joins(pieces, closed):
     """Join points (m + 1), join tangent angles (m + 1) and each piece's turning."""
     joints = [np.asarray(p.points(np.array([0.0])))[0] for p in pieces]
-    angles = [float(p.tangent_angle(0.0)) for p in pieces]
+    angles = [float(p.tangent_angle(0.0)[0]) for p in pieces]
     if closed:
         joints.append(joints[0])
         angles.append(angles[0])
     else:
         joints.append(np.asarray(pieces[-1].points(np.array([1.0])))[0])
-        angles.append(float(pieces[-1].tangent_angle(1.0)))
+        angles.append(float(pieces[-1].tangent_angle(1.0)[0]))
     turnings = []
     for p in pieces:
         a = np.unwrap(np.asarray(p.tangent_angle(np.linspace(0.0, 1.0, 513)), dtype=float))

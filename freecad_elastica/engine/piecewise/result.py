@@ -101,8 +101,8 @@ def join_residuals(pieces, closed):
     for i in range(m if closed else m - 1):
         a, b = pieces[i], pieces[(i + 1) % m]
         gap = float(np.hypot(*(np.asarray(a.points([1.0]))[0] - np.asarray(b.points([0.0]))[0])))
-        dth = float(wrap_angle(float(a.tangent_angle(1.0)) - float(b.tangent_angle(0.0))))
-        dk = float(a.curvature(1.0)) - float(b.curvature(0.0))
+        dth = float(wrap_angle(float(a.tangent_angle(1.0)[0]) - float(b.tangent_angle(0.0)[0])))
+        dk = float(a.curvature(1.0)[0]) - float(b.curvature(0.0)[0])
         out.append({"join": i, "point_gap": gap, "angle_difference": dth,
                     "curvature_difference": float(dk)})
     return out

@@ -56,7 +56,7 @@ def sequential_chain(cands, fitter, *, closed, continuity):
                 from None
         ends = np.asarray(curve.points(np.array([0.0, 1.0])), dtype=float)
         if first is None:
-            first = (ends[0].copy(), float(curve.tangent_angle(0.0)))
-        point, angle = ends[1].copy(), float(curve.tangent_angle(1.0))
+            first = (ends[0].copy(), float(curve.tangent_angle(0.0)[0]))
+        point, angle = ends[1].copy(), float(curve.tangent_angle(1.0)[0])
         pieces.append(curve)
     return pieces

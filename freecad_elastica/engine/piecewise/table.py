@@ -102,7 +102,7 @@ def segment_row(index, piece, max_curvature, inflection, deviation, checks):
     """One table row for ``piece`` (an Elastica in the input's units)."""
     p0, p1 = piece.points([0.0, 1.0])
     turning = np.unwrap(np.asarray(piece.tangent_angle(np.linspace(0.0, 1.0, 257)), dtype=float))
-    a0 = float(piece.tangent_angle(0.0))
+    a0 = float(piece.tangent_angle(0.0)[0])
     a1 = a0 + float(turning[-1] - turning[0])
     row = {
         "index": int(index),
