@@ -27,7 +27,8 @@ def truth():
 def test_fit_csv_json_and_plot(tmp_path, truth):
     pts = truth.points(np.linspace(0, 1, 150))
     src = tmp_path / "pts.csv"
-    src.write_text("x,y\n" + "\n".join("%r,%r" % tuple(p) for p in pts))
+    # repr of a Python float: numpy 2 writes a numpy scalar's %r as "np.float64(...)"
+    src.write_text("x,y\n" + "\n".join("%r,%r" % (float(x), float(y)) for x, y in pts))
     res = run("fit", str(src), "--fix-endpoints", "--json", "out.json", "--plot", "out.png",
               cwd=tmp_path)
     assert res.returncode == 0, res.stderr
