@@ -139,6 +139,26 @@ def _finite(value, fallback=0.0):
     return value if math.isfinite(value) else fallback
 
 
+#: total turning (rad) below which a fitted elastica is reported as the straight line it is
+LINE_TURN = 1e-9
+
+
+def is_straight(el):
+    """True for an elastica whose whole turning is below LINE_TURN.
+
+    The samples of a sketch line can lie off it by round-off (1e-16 mm under
+    OCCT 7.8, FreeCAD 1.0); then the fit may end at k = 3.9e-16 rather than at
+    the exact line k = 0, and would be reported as an "elastica".  Curvature
+    times length is scale-free, so one relative epsilon serves every size.
+    """
+    try:
+        length = float(el.length)
+        bend = float(np.max(np.abs(np.asarray(el.curvature(np.linspace(0.0, 1.0, 65)), float))))
+    except (AttributeError, TypeError, ValueError, ArithmeticError):
+        return False
+    return math.isfinite(bend) and bend * length <= LINE_TURN
+
+
 def result_values(result, deviation):
     """Dict of plain finite numbers: the seven parameters, length, residuals, ...
 
@@ -152,6 +172,8 @@ def result_values(result, deviation):
     kind = str(getattr(el, "kind", "elastica"))
     k = getattr(el, "k", 0.0)
     k = ARC_K if (k is not None and math.isinf(float(k))) else _finite(k or 0.0)
+    if kind == "elastica" and is_straight(el):
+        kind, k = "line", 0.0  # k = 0 is the line; round-off left it a hair above
     res = getattr(result, "residuals", None) or {}
     length = getattr(el, "length", 0.0)  # the fitted curve's, not the input's
     if callable(length):  # the discrete model's length(N)

@@ -6,6 +6,7 @@ its state before the fit.
 """
 
 import math
+import unittest
 
 import numpy as np
 
@@ -169,3 +170,27 @@ class TestDiscrete(DocTestCase):
             q = V(p[0], p[1], 0)
             self.assertLess(spline.value(spline.parameter(q)).distanceToPoint(q), 1e-7)
         self.assertEqual(sketch_state(sk), before)
+
+
+class StraightToRoundOffTest(unittest.TestCase):
+    """A fit that ends a hair off the exact line (k = 3.9e-16, seen under FreeCAD 1.0)
+    is reported as the line it is; a gently curved elastica stays an elastica."""
+
+    class _Result:
+        def __init__(self, el):
+            self.elastica, self.points, self.max_distance = el, el.points(np.linspace(0, 1, 5)), 0.0
+
+    def values(self, k):
+        from freecad_elastica.app import fitting
+        from freecad_elastica.engine import Elastica
+        el = Elastica(k=k, s0=0.3, ell=0.5, S=40.0, phi=0.4, x0=5.0, y0=5.0)
+        return fitting.result_values(self._Result(el), 0.0)
+
+    def test_round_off_k_is_the_line(self):
+        v = self.values(3.9e-16)
+        self.assertEqual((v["Kind"], v["k"]), ("line", 0.0))
+
+    def test_small_but_real_curvature_stays(self):
+        v = self.values(1e-4)  # turns by about 1e-4 * 0.5: far above round-off
+        self.assertEqual(v["Kind"], "elastica")
+        self.assertEqual(v["k"], 1e-4)
