@@ -45,6 +45,19 @@ CONTINUITY_WORDS = {"G0": "G0: pieces share their ends", "G1": "G1: shared ends 
 COLORS = ((0.1, 0.4, 0.85), (0.1, 0.6, 0.3))
 
 
+def release_items(table):
+    """Empty ``table`` by taking its items (cells and headers) back, so that Python
+    deletes them and forgets their wrappers.  Items the table deleted itself (clear(),
+    or the table's own end) would leave their wrappers registered, and a widget
+    later made at such an address came back to Python as that QTableWidgetItem."""
+    for row in range(table.rowCount()):
+        for col in range(table.columnCount()):
+            table.takeItem(row, col)
+    for col in range(table.columnCount()):
+        table.takeHorizontalHeaderItem(col)
+    table.setRowCount(0)
+
+
 class PiecewisePreview:
     def __init__(self):
         self.node, self.graph = None, None
@@ -126,6 +139,11 @@ class PiecewisePage:
         self.stop(quiet=True)
         self.preview.clear()
 
+    def dispose(self):
+        """The panel closes: its form goes next (see release_items)."""
+        self.deactivate()
+        release_items(self.form.segmentTable)
+
     def set_widgets(self, opts):
         f = self.form
         f.toleranceBox.setValue(opts["tolerance"])
@@ -190,7 +208,7 @@ class PiecewisePage:
         if busy:
             f.progressLabel.setText("Fitting in the background…")
             f.resultsLabel.setText("")
-            f.segmentTable.setRowCount(0)
+            release_items(f.segmentTable)
 
     def _job_progress(self, fits, seconds):
         text = "Fitting in the background… %.0f s" % seconds
@@ -271,7 +289,7 @@ class PiecewisePage:
         self.form.resultsLabel.setText("<table>%s</table>" % body)
         table = piecewise_api.segment_table(fit)
         widget = self.form.segmentTable
-        widget.clear()
+        release_items(widget)
         widget.setColumnCount(len(SHOWN))
         widget.setHorizontalHeaderLabels(list(HEADERS))
         for j, tip in enumerate(HEADER_TIPS):
@@ -290,7 +308,7 @@ class PiecewisePage:
 
     def show_error(self, message):
         App.Console.PrintError("Elastica: %s\n" % message)
-        self.form.segmentTable.setRowCount(0)
+        release_items(self.form.segmentTable)
         self.form.resultsLabel.setText(
             "<span style='color:#b00020'><b>Cannot fit:</b> %s</span>" % html.escape(message))
 

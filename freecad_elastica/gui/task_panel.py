@@ -136,7 +136,7 @@ class FitTaskPanel:
 
     def close(self):
         for page in self.pages.values():
-            page.deactivate()
+            getattr(page, "dispose", page.deactivate)()
         Gui.Control.closeDialog()
         if self.feature is not None and Gui.ActiveDocument is not None:
             Gui.ActiveDocument.resetEdit()
