@@ -1,7 +1,10 @@
 """The single-elastica page of the fit task panel (resources/ui/fit_panel.ui).
 
-It fits as soon as it is shown and after "Fit again"; the 3D view shows a
-preview that is not part of the document, so Cancel leaves nothing behind.
+It fits as soon as it is shown and after "Fit again", in a thread
+(fit_worker; a busy bar shows meanwhile, and OK pressed then applies the fit
+when it ends); the 3D view shows a preview that is not part of the
+document, so Cancel leaves nothing behind.  Only the engine runs in the
+thread: sampling the source and writing the B-spline stay in the GUI thread.
 The panel (task_panel.FitTaskPanel) owns the buttons and the transaction.
 """
 
@@ -12,8 +15,8 @@ import FreeCAD as App
 import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
-from ..app import api, edges_in, fit_feature, fitting
-from . import preview, resources
+from ..app import api, edges_in, fit_feature, fitting, geometry_out
+from . import fit_worker, preview, resources
 
 #: what the results mean, shown as the results' tooltip
 RESULTS_TIP = (
@@ -90,6 +93,8 @@ class SinglePage:
             vobj = feature.ViewObject
             self.form.showCombBox.setChecked(bool(getattr(vobj, "ShowComb", False)))
             self.form.showSourceCombBox.setChecked(bool(getattr(vobj, "ShowSourceComb", False)))
+        self.job, self.then = None, None
+        self.form.progressBar.hide()
         self.form.fitButton.clicked.connect(self.refit)
         self.form.modelBox.currentIndexChanged.connect(self.model_changed)
         self.form.showCombBox.toggled.connect(self.redraw)
@@ -134,17 +139,43 @@ class SinglePage:
             self.redraw()
 
     def deactivate(self):
+        self.stop()
         self.preview.clear()
 
     # fitting
     def refit(self):
-        """Fit with the current options; show the result or the reason it failed."""
+        """Start a fit with the current options in the background (True if it started)."""
+        self.stop()
         opts = self.options()
         self.fit, self.fit_key = None, None
-        QtGui.QApplication.setOverrideCursor(QtCore.Qt.WaitCursor)
         try:
             curve = edges_in.planar_curve(self.source, self.subnames, opts["samples"])
-            self.fit = fitting.fit_planar(curve, opts)
+        except ValueError as exc:  # FitInputError: the user can fix these
+            self.show_error(str(exc))
+            self.redraw()
+            return False
+        except Exception as exc:  # a bug: report it, but keep the panel usable
+            App.Console.PrintError(traceback.format_exc())
+            self.show_error("unexpected error (details in the report view): %s" % exc)
+            return False
+        points = curve.points
+        self.job = fit_worker.EngineJob(lambda: fitting.run_engine(points, opts),
+                                        lambda reply: self._job_done(reply, curve, opts))
+        self.form.progressBar.show()
+        self.form.resultsLabel.setText("Fitting…")
+        self.redraw()
+        self.job.start()
+        return True
+
+    def _job_done(self, reply, curve, opts):
+        then = self.then
+        self.job, self.then = None, None
+        self.form.progressBar.hide()
+        try:
+            if not reply["ok"]:
+                raise (ValueError if reply.get("user_error") else RuntimeError)(reply["message"])
+            bspline, deviation = geometry_out.fitted_bspline(reply["result"], opts["tolerance"])
+            self.fit = fitting.PlanarFit(curve, reply["result"], bspline, deviation, opts)
             self.fit_key = tuple(opts[k] for k in FIT_KEYS)
             self.show_result()
         except ValueError as exc:  # FitInputError, ElasticaError: the user can fix these
@@ -152,19 +183,42 @@ class SinglePage:
         except Exception as exc:  # a bug: report it, but keep the panel usable
             App.Console.PrintError(traceback.format_exc())
             self.show_error("unexpected error (details in the report view): %s" % exc)
-        finally:
-            QtGui.QApplication.restoreOverrideCursor()
         self.redraw()
+        if then is not None and self.fit is not None:
+            then()
+
+    @property
+    def busy(self):
+        return self.job is not None
+
+    def stop(self):
+        """Forget a fit in progress (its thread ends on its own; the answer is dropped)."""
+        if self.job is not None:
+            self.job.cancel()
+            self.job, self.then = None, None
+            self.form.progressBar.hide()
+
+    def wait(self, timeout=120.0):
+        """Run the event loop until the fit in progress ends (for macros and tests)."""
+        import time
+        end = time.monotonic() + timeout
+        while self.job is not None and time.monotonic() < end:
+            QtGui.QApplication.processEvents(QtCore.QEventLoop.AllEvents, 50)
+            time.sleep(0.005)
         return self.fit is not None
 
     def current(self, then=None):
-        """The fit for the current options, fitting again (here, at once) if they changed."""
+        """The fit for the current options, or None: then a fit is started (or one is
+        running) and ``then()`` is called once it succeeds."""
         opts = self.options()
-        if self.fit is None or self.fit_key != tuple(opts[k] for k in FIT_KEYS):
-            if not self.refit():
-                return None
-        self.fit.options = opts  # output form and construction may have changed
-        return self.fit
+        key = tuple(opts[k] for k in FIT_KEYS)
+        if self.job is None and self.fit is not None and self.fit_key == key:
+            self.fit.options = opts  # output form and construction may have changed
+            return self.fit
+        if self.job is None and not self.refit():
+            return None
+        self.then = then
+        return None
 
     def redraw(self, *args):
         self.preview.show(self.fit, self.form.showCombBox.isChecked(),

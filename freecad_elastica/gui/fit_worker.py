@@ -10,7 +10,9 @@ plain interpreter, so the job runs under the Python FreeCAD was built with
 (points, options, the engine's result), and the document is only touched by
 the caller, in the GUI thread, after :attr:`on_done`.  Where no such
 interpreter exists, the job runs in a thread instead: Cancel then returns
-at once and its result is thrown away when it comes.
+at once and its result is thrown away when it comes.  Single fits (a
+second or so) run in such a thread on purpose: a process would take
+longer to start (numpy, scipy) than the fit.
 
 QProcess reports through the Qt event loop, so no polling is needed: the
 panel gets ``on_progress(fits, seconds)`` per progress line and
@@ -60,7 +62,12 @@ def _environment():
 
 
 class EngineJob:
-    """One engine request; start it, then either it reports ``on_done`` or you cancel it."""
+    """One engine request; start it, then either it reports ``on_done`` or you cancel it.
+
+    ``request`` is plain data for app/engine_job.py (run in a process), or a
+    callable of no arguments (``in_thread``: short fits, a second or so, where a
+    process would cost more to start than the fit; Cancel discards the answer).
+    """
 
     def __init__(self, request, on_done, on_progress=None):
         self.request, self.on_done, self.on_progress = request, on_done, on_progress
@@ -78,7 +85,7 @@ class EngineJob:
 
     def start(self):
         self.started = time.monotonic()
-        python = plain_python()
+        python = None if callable(self.request) else plain_python()
         if python is None:
             return self._start_thread()
         proc = QtCore.QProcess()
@@ -93,6 +100,8 @@ class EngineJob:
     def cancel(self):
         """Stop the job (within KILL_WAIT seconds); nothing is reported afterwards."""
         self._cancelled = True
+        if getattr(self, "timer", None) is not None:
+            self.timer.stop()
         proc = self.process
         if proc is not None and proc.state() != QtCore.QProcess.NotRunning:
             proc.kill()
@@ -132,9 +141,11 @@ class EngineJob:
         from ..app import engine_job
         box = {}
 
+        run = self.request if callable(self.request) else (lambda: engine_job.run(self.request))
+
         def work():
             try:
-                box["reply"] = {"ok": True, "result": engine_job.run(self.request)}
+                box["reply"] = {"ok": True, "result": run()}
             except Exception as exc:
                 box["reply"] = {"ok": False, "error": type(exc).__name__,
                                 "user_error": isinstance(exc, ValueError), "message": str(exc)}
@@ -142,7 +153,7 @@ class EngineJob:
         self.thread = threading.Thread(target=work, name="elastica-fit", daemon=True)
         self.thread.start()
         self.timer = QtCore.QTimer()
-        self.timer.setInterval(100)
+        self.timer.setInterval(20 if callable(self.request) else 100)
         self.timer.timeout.connect(lambda: self._poll(box))
         self.timer.start()
 

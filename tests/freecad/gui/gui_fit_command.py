@@ -27,8 +27,16 @@ def check(name, ok, detail=""):
 
 
 def settle(n=5):
+    """Process events, then wait while a panel shows its busy bar (fits run in the background)."""
+    import time
+    from PySide import QtGui
     for _ in range(n):
         Gui.updateGui()
+    end = time.monotonic() + 300
+    while time.monotonic() < end and any(
+            b.isVisible() for b in Gui.getMainWindow().findChildren(QtGui.QProgressBar, "progressBar")):
+        Gui.updateGui()
+        time.sleep(0.01)
 
 
 def panel_widgets():

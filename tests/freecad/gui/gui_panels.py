@@ -134,7 +134,11 @@ def panels_at_default_width(doc):
     doc.recompute()
     guikit.select((sk,))
     Gui.runCommand("Elastica_FitElastica")
-    settle()
+    bars = [b for b in Gui.getMainWindow().findChildren(QtGui.QProgressBar, "progressBar")
+            if not b.isHidden()]  # shown when the fit started, before any event ran
+    check("fit: fitting in the background", len(bars) == 1, len(bars))
+    check("fit: the fit ends", wait_until(lambda: not guikit.visible("QProgressBar", "progressBar"),
+                                          120))
     form, buttons = guikit.panel("ElasticaTaskPanel")
     fits_and_explains("fit", form)
     results = guikit.visible("QLabel", "resultsLabel")[0]  # the shown page's

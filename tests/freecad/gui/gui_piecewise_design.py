@@ -30,8 +30,16 @@ def check(name, ok, detail=""):
 
 
 def settle(n=5):
+    """Process events, then wait while a panel shows its busy bar (fits run in the background)."""
+    import time
+    from PySide import QtGui
     for _ in range(n):
         Gui.updateGui()
+    end = time.monotonic() + 300
+    while time.monotonic() < end and any(
+            b.isVisible() for b in Gui.getMainWindow().findChildren(QtGui.QProgressBar, "progressBar")):
+        Gui.updateGui()
+        time.sleep(0.01)
 
 
 def panel(name):
@@ -94,7 +102,7 @@ def piecewise(doc):
     check("piecewise: task panel open", form is not None and buttons is not None)
     form.findChild(QtGui.QSpinBox, "samplesBox").setValue(120)
     form.findChild(QtGui.QPushButton, "fitButton").click()
-    settle()
+    Gui.updateGui()  # not settle(): that waits for the fit
     bar = form.findChild(QtGui.QProgressBar, "progressBar")
     check("piecewise: fitting in the background", bar.isVisible())
     check("piecewise: the fit ends", wait_until(lambda: not bar.isVisible(), 300))
