@@ -1,0 +1,33 @@
+#!/bin/sh
+# Run the headless FreeCAD tests under FreeCAD 1.0 (Debian 13: Python 3.13, numpy 2, scipy 1.15)
+# in a chroot, built on first use (debootstrap, a few minutes; needs root and the network).
+#
+#   tools/freecad1_chroot.sh                 build if missing, run tests/freecad
+#   tools/freecad1_chroot.sh tests/freecad/test_feature.py tests/engine/test_cli_fit.py
+#   ELASTICA_CHROOT=/some/dir tools/freecad1_chroot.sh
+#
+# The checkout is copied to <chroot>/work/elastica (no .git); /proc is bound
+# for the run and unbound afterwards.  Not part of .ci/run (CI time budget).
+set -eu
+here=$(cd "$(dirname "$0")/.." && pwd)
+dir=${ELASTICA_CHROOT:-/var/tmp/elastica-trixie}
+mirror=${DEBIAN_MIRROR:-http://deb.debian.org/debian}
+[ "$#" -gt 0 ] || set -- tests/freecad
+
+if [ ! -x "$dir/usr/bin/freecadcmd" ]; then
+    command -v debootstrap >/dev/null 2>&1 || apt-get install -y --no-install-recommends debootstrap
+    [ -x "$dir/usr/bin/apt-get" ] || debootstrap --variant=minbase trixie "$dir" "$mirror"
+    cp /etc/resolv.conf "$dir/etc/resolv.conf"
+    chroot "$dir" sh -c "apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y \
+        --no-install-recommends freecad python3-numpy python3-scipy python3-nlopt python3-pytest"
+fi
+
+mountpoint -q "$dir/proc" || { mount --bind /proc "$dir/proc"; trap 'umount "$dir/proc"' EXIT; }
+rm -rf "$dir/work/elastica"
+mkdir -p "$dir/work/elastica"
+(cd "$here" && tar cf - --exclude=.git --exclude=__pycache__ --exclude=test-output .) \
+    | (cd "$dir/work/elastica" && tar xf -)
+lib=$(chroot "$dir" sh -c 'ls -d /usr/lib/freecad-python3/lib /usr/lib/freecad/lib 2>/dev/null | head -n 1')
+echo "FreeCAD 1.0 chroot: $dir (FreeCAD lib $lib)"
+chroot "$dir" env HOME=/root FREECAD_LIB="$lib" PYTHONDONTWRITEBYTECODE=1 \
+    sh -c 'cd /work/elastica && python3 -m pytest -q -p no:cacheprovider -W "error:Conversion of an array with ndim:DeprecationWarning" "$@"' pytest "$@"
