@@ -41,3 +41,13 @@ class ElasticaWorkbench(Gui.Workbench):
 
 
 Gui.addWorkbench(ElasticaWorkbench())
+
+# Edit > Preferences > Elastica, there from start-up (the page is a .ui file: no numpy loaded)
+try:
+    import os as _os
+    import importlib.util as _util
+    _root = _os.path.dirname(_os.path.dirname(_util.find_spec("freecad_elastica").origin))
+    Gui.addPreferencePage(_os.path.join(_root, "resources", "ui", "preferences.ui"), "Elastica")
+except Exception as _exc:  # never keep FreeCAD from starting
+    import FreeCAD as _App
+    _App.Console.PrintWarning("Elastica: no preferences page: %s\n" % _exc)

@@ -16,7 +16,7 @@ import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
 from ..app import api, edges_in, fit_feature, fitting, geometry_out
-from . import fit_worker, preview, resources
+from . import fit_worker, preferences, preview, resources
 
 #: what the results mean, shown as the results' tooltip
 RESULTS_TIP = (
@@ -83,7 +83,8 @@ class SinglePage:
         self.form = resources.load_ui("fit_panel")
         if model == "discrete":
             self.icon, self.title = "FitDiscreteElastica", "Fit Discrete Elastica"
-        opts = fitting.options(model=model) if feature is None else fit_feature.options_of(feature)
+        opts = fitting.options(model=model, **preferences.fit_defaults()) if feature is None \
+            else fit_feature.options_of(feature)
         self.set_widgets(opts)
         what = ", ".join(self.subnames) if self.subnames else "all edges"
         self.form.sourceLabel.setText("Source: <b>%s</b> (%s)" % (html.escape(source.Label), what))

@@ -24,7 +24,7 @@ import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
 from ..app import piecewise_api, piecewise_fit, piecewise_input
-from . import coin_lines, fit_worker, resources
+from . import coin_lines, fit_worker, preferences, resources
 
 #: table columns shown (the export writes all of them)
 SHOWN = ("index", "length", "k", "start_angle_deg", "end_angle_deg", "min_bend_radius",
@@ -102,7 +102,8 @@ class PiecewisePage:
         self.props = getattr(getattr(feature, "Proxy", None), "piecewise", None)
         self.add_model_box(feature is None or "model" in self.props.property_of)
         try:
-            opts = piecewise_fit.options() if feature is None else self.props.options_of(feature)
+            opts = piecewise_fit.options(**preferences.piecewise_defaults()) if feature is None \
+                else self.props.options_of(feature)
         except ValueError:  # e.g. G2 with the discrete model, set in the property editor
             opts = self.props.options_of(feature, continuity="G1")
         self.spline_tolerance = opts["spline_tolerance"]

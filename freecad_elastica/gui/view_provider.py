@@ -24,10 +24,13 @@ DISPLAY = (
 
 
 def ensure_properties(vobj):
+    from . import preferences
+    scale, teeth = preferences.comb_defaults()  # Edit > Preferences > Elastica
+    chosen = {"CombScale": scale, "CombTeeth": teeth}
     for typ, name, tip, default in DISPLAY:
         if name not in vobj.PropertiesList:
             vobj.addProperty(typ, name, "Curvature comb", tip)
-            setattr(vobj, name, default)
+            setattr(vobj, name, chosen.get(name, default))
 
 
 class ViewProviderElasticaFit(EditableViewProvider):

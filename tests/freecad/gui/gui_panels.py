@@ -14,6 +14,7 @@ sys.path.insert(0, os.environ["ELASTICA_ROOT"])
 from tests.freecad.gui import guikit  # noqa: E402
 from tests.freecad.gui.guikit import check, settle, wait_until  # noqa: E402
 
+import FreeCAD as App  # noqa: E402
 import FreeCADGui as Gui  # noqa: E402
 
 FORMS = ("design_panel", "fit_panel", "piecewise_panel", "fit_mode_panel")
@@ -218,6 +219,73 @@ def property_editor_units(doc):
     guikit.shot("property_editor_units.png")
 
 
+def preferences_apply(doc):
+    """Edit > Preferences > Elastica: the page is there, what it saves is what new
+    panels and features start with."""
+    from PySide import QtCore, QtGui
+    import freecad_elastica
+    from tests.freecad import support
+    from tests.freecad.test_piecewise import s_arcs_sketch
+    seen = {}
+
+    def on_page():
+        dlg = QtGui.QApplication.activeModalWidget()
+        if dlg is None:
+            return
+        tabs = [t for t in dlg.findChildren(QtGui.QTabWidget)
+                if any(t.tabText(i) == "Elastica" for i in range(t.count()))]
+        seen["page"] = bool(tabs)
+        boxes = dlg.findChildren(QtGui.QSpinBox, "samplesBox")
+        if boxes:
+            boxes[0].setValue(77)  # as a designer would, then OK saves it
+            seen["set"] = True
+            dlg.grab().save(os.path.join(guikit.OUT, "preferences_page.png"))
+        for box in dlg.findChildren(QtGui.QDialogButtonBox):
+            if box.button(QtGui.QDialogButtonBox.Ok):
+                box.button(QtGui.QDialogButtonBox.Ok).click()
+                return
+        dlg.accept()
+
+    QtCore.QTimer.singleShot(3000, on_page)
+    QtCore.QTimer.singleShot(20000, lambda: QtGui.QApplication.activeModalWidget()
+                             and QtGui.QApplication.activeModalWidget().reject())
+    Gui.runCommand("Std_DlgPreferences")
+    settle()
+    check("preferences: Elastica page listed", seen.get("page"), seen)
+    saved = App.ParamGet("User parameter:BaseApp/Preferences/Mod/Elastica").GetInt("Samples", 0)
+    check("preferences: the page saves the samples", seen.get("set") and saved == 77, saved)
+    params = App.ParamGet("User parameter:BaseApp/Preferences/Mod/Elastica")
+    params.SetFloat("PiecewiseTolerance", 0.2)
+    params.SetInt("Continuity", 2)
+    params.SetInt("CombTeeth", 40)
+    sk = support.bezier_sketch(doc, name="Prefs")
+    doc.recompute()
+    guikit.select((sk,))
+    Gui.runCommand("Elastica_FitElastica")
+    wait_until(lambda: not guikit.visible("QProgressBar", "progressBar"), 120)
+    box = guikit.visible("QSpinBox", "samplesBox")
+    check("preferences: a new fit starts with the samples", box and box[0].value() == 77,
+          box and box[0].value())
+    form, buttons = guikit.panel("ElasticaTaskPanel")
+    guikit.press(buttons, "Cancel")
+    guikit.select((s_arcs_sketch(doc),))
+    Gui.runCommand("Elastica_FitPiecewise")
+    settle()
+    tol = guikit.visible("QDoubleSpinBox", "toleranceBox")
+    cont = guikit.visible("QComboBox", "continuityBox")
+    check("preferences: a new piecewise fit starts with tolerance and continuity",
+          tol and abs(tol[0].value() - 0.2) < 1e-12 and cont and cont[0].currentText() == "G2",
+          (tol and tol[0].value(), cont and cont[0].currentText()))
+    form, buttons = guikit.panel("ElasticaTaskPanel")
+    guikit.press(buttons, "Cancel")
+    feat = freecad_elastica.make_fit(sk)
+    check("preferences: a new feature's comb density", feat.ViewObject.CombTeeth == 40,
+          feat.ViewObject.CombTeeth)
+    for name in ("Samples", "PiecewiseTolerance", "Continuity", "CombTeeth"):
+        params.RemInt(name)
+        params.RemFloat(name)
+
+
 def main():
     import FreeCAD as App
     Gui.activateWorkbench("ElasticaWorkbench")
@@ -226,6 +294,7 @@ def main():
     wrapper_types()
     panels_at_default_width(doc)
     property_editor_units(doc)
+    preferences_apply(doc)
     failure_shown(doc)
 
 
