@@ -7,7 +7,6 @@ when they move).  After a failed design ``Status`` says why, the numbers
 are 0, the Shape is empty and execute raises (FreeCAD marks the object Invalid).
 """
 
-import FreeCAD as App
 import Part
 
 from . import design_curve

@@ -176,7 +176,6 @@ def panels_at_default_width(doc):
 
 def editor_rows():
     """(name, value) text of every row of the visible property editors."""
-    from PySide import QtGui
     rows = []
     for view in guikit.visible("QTreeView"):
         model = view.model()
@@ -195,7 +194,6 @@ def editor_rows():
 def property_editor_units(doc):
     """The property editor shows lengths with their unit, in groups, and hides what
     does not apply (a single fit: no piecewise options)."""
-    from PySide import QtGui
     import freecad_elastica
     from tests.freecad import support
     feat = freecad_elastica.make_fit(support.bezier_sketch(doc, name="Units"))
@@ -284,6 +282,9 @@ def preferences_apply(doc):
     for name in ("Samples", "PiecewiseTolerance", "Continuity", "CombTeeth"):
         params.RemInt(name)
         params.RemFloat(name)
+    # the dialog's OK wrote user.cfg, which the next GUI script (same HOME) reads
+    App.saveParameter()
+    check("preferences: put back", params.GetInt("Samples", -1) == -1)
 
 
 def main():
