@@ -1,7 +1,7 @@
 """GUI test of the piecewise fit in the background (run by run.sh).
 
-A 10-pole wavy B-spline at 0.5 mm, G1 (about a minute cold): while it
-fits, a 100 ms timer in the main window keeps firing; Stop, and the
+A 10-pole wavy B-spline at 0.5 mm, G1 (about a minute cold): Fit returns
+at once, and while it fits a 100 ms timer in the main window keeps firing; Stop, and the
 dialog's Cancel, end the fitting process within 1 s (seen in /proc, not
 taken from the panel) and leave the document and its undo stack as they
 were.  Writes result_worker.json.
@@ -63,8 +63,9 @@ class Ticks:
         self.timer.start()
 
     def largest_gap(self, since):
+        """(largest gap between firings since ``since``, when it began after ``since``)."""
         t = [since] + [x for x in self.times if x >= since] + [time.monotonic()]
-        return max(b - a for a, b in zip(t[:-1], t[1:]))
+        return max((b - a, a - since) for a, b in zip(t[:-1], t[1:]))
 
 
 def open_panel(doc, sk):
@@ -85,14 +86,20 @@ def stop_ends_it(doc, sk, ticks):
     check("worker: panel open", form is not None)
     start = time.monotonic()
     form.findChild(QtGui.QPushButton, "fitButton").click()
-    settle(2)
+    clicked = time.monotonic() - start
+    # a fit in the GUI thread would hold the click for the whole fit (a minute)
+    check("worker: Fit returns at once (<= 0.3 s)", clicked <= 0.3, "%.3f s" % clicked)
+    settle(2)  # the panel's first repaint (under Xvfb's software GL alone up to 0.2 s)
+    painted = time.monotonic()
     bar = form.findChild(QtGui.QProgressBar, "progressBar")
     check("worker: busy bar shown", bar.isVisible())
     wait_until(lambda: False, 5.0)  # the event loop runs; the fit goes on elsewhere
     running = jobs()
     check("worker: the fit still runs after 5 s (a long fit)", len(running) == 1, running)
-    gap = ticks.largest_gap(start)
-    check("worker: the 100 ms timer kept firing (largest gap <= 0.3 s)", gap <= 0.3, "%.3f s" % gap)
+    gap, at = ticks.largest_gap(painted)
+    check("worker: while fitting, the 100 ms timer kept firing (largest gap <= 0.3 s)",
+          gap <= 0.3, "%.3f s, %.2f s into the fit (click %.3f s, first repaint %.3f s)"
+          % (gap, at, clicked, painted - start - clicked))
     text = form.findChild(QtGui.QLabel, "progressLabel").text()
     check("worker: progress text", "background" in text and " s" in text, text)
     guikit.shot("piecewise_fitting.png")
