@@ -28,7 +28,7 @@ class DesignTaskPanel:
         self.first, self.second, self.feature = first, second, feature
         self.design = None
         self.node = self.graph = None
-        self.form = Gui.PySideUic.loadUi(resources.ui_file("design_panel"))
+        self.form = resources.load_ui("design_panel")
         self.form.setWindowIcon(QtGui.QIcon(resources.icon("ElasticaBetweenEnds")))
         self.form.picksLabel.setText("From <b>%s.%s</b> to <b>%s.%s</b>" % tuple(
             html.escape(t) for t in (first[0].Label, first[1], second[0].Label, second[1])))
@@ -144,7 +144,7 @@ class DesignTaskPanel:
                 if self.design.options["start_angle"] is not None:
                     self.feature.StartAngle = self.design.options["start_angle"]
                     self.feature.EndAngle = self.design.options["end_angle"]
-                self.feature.recompute()
+                doc.recompute()  # feature.recompute() would leave it Touched
                 doc.commitTransaction()
         except Exception as exc:
             if self.feature is not None:
@@ -158,7 +158,7 @@ class DesignTaskPanel:
     def reject(self):
         if self.feature is not None:
             self.feature.Document.abortTransaction()
-            self.feature.recompute()
+            self.feature.Document.recompute()
         self.close()
         return True
 

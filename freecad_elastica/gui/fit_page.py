@@ -1,7 +1,10 @@
 """The single-elastica page of the fit task panel (resources/ui/fit_panel.ui).
 
-It fits as soon as it is shown and after "Fit again"; the 3D view shows a
-preview that is not part of the document, so Cancel leaves nothing behind.
+It fits as soon as it is shown and after "Fit again", in a thread
+(fit_worker; a busy bar shows meanwhile, and OK pressed then applies the fit
+when it ends); the 3D view shows a preview that is not part of the
+document, so Cancel leaves nothing behind.  Only the engine runs in the
+thread: sampling the source and writing the B-spline stay in the GUI thread.
 The panel (task_panel.FitTaskPanel) owns the buttons and the transaction.
 """
 
@@ -12,8 +15,58 @@ import FreeCAD as App
 import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
-from ..app import api, edges_in, fit_feature, fitting
-from . import preview, resources
+from ..app import api, edges_in, fit_feature, fitting, geometry_out
+from . import fit_worker, preferences, preview, resources
+
+#: what the results mean, shown as the results' tooltip
+RESULTS_TIP = (
+    "<b>largest distance to your curve</b>: the farthest of your curve's samples from the fit<br>"
+    "<b>B-spline within</b>: how far the written B-spline may be from the exact elastica<br>"
+    "<b>k</b>: the elliptic modulus, the elastica's shape (k &lt; 1 bends both ways, "
+    "k &gt; 1 one way, k = 1 a single loop)<br>"
+    "<b>s₀, ℓ, S, φ, x₀, y₀</b>: where the curve starts and how long it runs on the "
+    "basic elastica, its scale, rotation and position (Brander et al.)<br>"
+    "<b>R1</b>: how far your curve's curvature is from an affine function of position "
+    "(0 for an exact elastica; measured on your curve, before fitting)<br>"
+    "<b>R2</b>, <b>R3</b>: how well the start's tangent and phase relations hold "
+    "(Brander et al. §4; before fitting)<br>"
+    "<b>R4</b>: the fit's normalised distance from your curve, √(2F/L³): "
+    "0.001 is about 0.1 % of the length")
+
+
+def results_table(rows):
+    """Rows of (name, value) as the panel's HTML table; a name in ``<b>`` stands out."""
+    body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (a, html.escape(b)) for a, b in rows)
+    return "<table>%s</table>" % body
+
+
+def result_rows(v, tolerance):
+    """The fit's values (PlanarFit.values()) as rows in the designer's words, with units."""
+    import math
+    kind = v["Kind"]
+    discrete = kind == "discrete"
+    rows = [("<b>largest distance to your curve</b>", "%.3g mm" % v["FitDistance"])]
+    if discrete:
+        rows.append(("B-spline within", "%.2g mm of the polyline" % v["Deviation"]))
+    else:
+        rows.append(("B-spline within", "%.2g mm of the elastica (tolerance %g mm)"
+                     % (v["Deviation"], tolerance)))
+    rows.append(("length", "%.6g mm" % v["Length"]))
+    shape = {"arc": "circular arc", "line": "straight line"}.get(kind)
+    rows.append(("kind", shape or "%s, k = %.6g" % ("discrete elastica" if discrete else
+                                                     "elastica", v["k"])))
+    if discrete:
+        rows += [("link h", "%.6g mm" % v["h"]), ("z, q", "%.6g, %.6g" % (v["z"], v["q"]))]
+    else:
+        rows += [("s₀, ℓ", "%.6g, %.6g" % (v["s0"], v["ell"])), ("scale S", "%.6g mm" % v["S"])]
+    rows += [("rotation φ", "%.4f° (%.6g rad)" % (math.degrees(v["phi"]), v["phi"])),
+             ("position x₀, y₀", "%.6g, %.6g mm" % (v["x0"], v["y0"])),
+             ("R1, R2, R3 (before fitting)", "%.2e, %.2e, %.2e" % (v["R1"], v["R2"], v["R3"])),
+             ("R4 (the fit)", "%.2e" % v["R4"]),
+             ("optimiser", ("converged in %d iterations" if v["Converged"] else
+                            "stopped after %d iterations, not converged") % v["Iterations"])]
+    return rows
+
 
 #: options that change the fit itself (not only how it is written)
 FIT_KEYS = ("model", "samples", "tolerance", "fix_endpoints", "fix_tangents", "segments", "max_iter")
@@ -27,10 +80,11 @@ class SinglePage:
         self.source, self.subnames, self.feature = source, list(subnames), feature
         self.fit, self.fit_key = None, None
         self.preview = preview.Preview()
-        self.form = Gui.PySideUic.loadUi(resources.ui_file("fit_panel"))
+        self.form = resources.load_ui("fit_panel")
         if model == "discrete":
             self.icon, self.title = "FitDiscreteElastica", "Fit Discrete Elastica"
-        opts = fitting.options(model=model) if feature is None else fit_feature.options_of(feature)
+        opts = fitting.options(model=model, **preferences.fit_defaults()) if feature is None \
+            else fit_feature.options_of(feature)
         self.set_widgets(opts)
         what = ", ".join(self.subnames) if self.subnames else "all edges"
         self.form.sourceLabel.setText("Source: <b>%s</b> (%s)" % (html.escape(source.Label), what))
@@ -40,6 +94,8 @@ class SinglePage:
             vobj = feature.ViewObject
             self.form.showCombBox.setChecked(bool(getattr(vobj, "ShowComb", False)))
             self.form.showSourceCombBox.setChecked(bool(getattr(vobj, "ShowSourceComb", False)))
+        self.job, self.then = None, None
+        self.form.progressBar.hide()
         self.form.fitButton.clicked.connect(self.refit)
         self.form.modelBox.currentIndexChanged.connect(self.model_changed)
         self.form.showCombBox.toggled.connect(self.redraw)
@@ -84,17 +140,43 @@ class SinglePage:
             self.redraw()
 
     def deactivate(self):
+        self.stop()
         self.preview.clear()
 
     # fitting
     def refit(self):
-        """Fit with the current options; show the result or the reason it failed."""
+        """Start a fit with the current options in the background (True if it started)."""
+        self.stop()
         opts = self.options()
         self.fit, self.fit_key = None, None
-        QtGui.QApplication.setOverrideCursor(QtCore.Qt.WaitCursor)
         try:
             curve = edges_in.planar_curve(self.source, self.subnames, opts["samples"])
-            self.fit = fitting.fit_planar(curve, opts)
+        except ValueError as exc:  # FitInputError: the user can fix these
+            self.show_error(str(exc))
+            self.redraw()
+            return False
+        except Exception as exc:  # a bug: report it, but keep the panel usable
+            App.Console.PrintError(traceback.format_exc())
+            self.show_error("unexpected error (details in the report view): %s" % exc)
+            return False
+        points = curve.points
+        self.job = fit_worker.EngineJob(lambda: fitting.run_engine(points, opts),
+                                        lambda reply: self._job_done(reply, curve, opts))
+        self.form.progressBar.show()
+        self.form.resultsLabel.setText("Fitting…")
+        self.redraw()
+        self.job.start()
+        return True
+
+    def _job_done(self, reply, curve, opts):
+        then = self.then
+        self.job, self.then = None, None
+        self.form.progressBar.hide()
+        try:
+            if not reply["ok"]:
+                raise (ValueError if reply.get("user_error") else RuntimeError)(reply["message"])
+            bspline, deviation = geometry_out.fitted_bspline(reply["result"], opts["tolerance"])
+            self.fit = fitting.PlanarFit(curve, reply["result"], bspline, deviation, opts)
             self.fit_key = tuple(opts[k] for k in FIT_KEYS)
             self.show_result()
         except ValueError as exc:  # FitInputError, ElasticaError: the user can fix these
@@ -102,19 +184,42 @@ class SinglePage:
         except Exception as exc:  # a bug: report it, but keep the panel usable
             App.Console.PrintError(traceback.format_exc())
             self.show_error("unexpected error (details in the report view): %s" % exc)
-        finally:
-            QtGui.QApplication.restoreOverrideCursor()
         self.redraw()
+        if then is not None and self.fit is not None:
+            then()
+
+    @property
+    def busy(self):
+        return self.job is not None
+
+    def stop(self):
+        """Forget a fit in progress (its thread ends on its own; the answer is dropped)."""
+        if self.job is not None:
+            self.job.cancel()
+            self.job, self.then = None, None
+            self.form.progressBar.hide()
+
+    def wait(self, timeout=120.0):
+        """Run the event loop until the fit in progress ends (for macros and tests)."""
+        import time
+        end = time.monotonic() + timeout
+        while self.job is not None and time.monotonic() < end:
+            QtGui.QApplication.processEvents(QtCore.QEventLoop.AllEvents, 50)
+            time.sleep(0.005)
         return self.fit is not None
 
-    def current(self):
-        """The fit for the current options, fitting again if they changed."""
+    def current(self, then=None):
+        """The fit for the current options, or None: then a fit is started (or one is
+        running) and ``then()`` is called once it succeeds."""
         opts = self.options()
-        if self.fit is None or self.fit_key != tuple(opts[k] for k in FIT_KEYS):
-            if not self.refit():
-                return None
-        self.fit.options = opts  # output form and construction may have changed
-        return self.fit
+        key = tuple(opts[k] for k in FIT_KEYS)
+        if self.job is None and self.fit is not None and self.fit_key == key:
+            self.fit.options = opts  # output form and construction may have changed
+            return self.fit
+        if self.job is None and not self.refit():
+            return None
+        self.then = then
+        return None
 
     def redraw(self, *args):
         self.preview.show(self.fit, self.form.showCombBox.isChecked(),
@@ -122,24 +227,8 @@ class SinglePage:
 
     def show_result(self):
         v = self.fit.values()
-        k = "∞ (circular arc)" if v["Kind"] == "arc" else "%.6g" % v["k"]
-        discrete = v["Kind"] == "discrete"
-        rows = [("kind", v["Kind"]), ("k", k)]
-        if discrete:
-            rows += [("h", "%.6g mm" % v["h"]), ("z", "%.6g" % v["z"]), ("q", "%.6g" % v["q"])]
-        else:
-            rows += [("s0", "%.6g" % v["s0"]), ("ℓ", "%.6g" % v["ell"]), ("S", "%.6g mm" % v["S"])]
-        rows += [("φ", "%.6g rad" % v["phi"]), ("x0, y0", "%.6g, %.6g mm" % (v["x0"], v["y0"])),
-                 ("length", "%.6g mm" % v["Length"])]
-        rows += [(r, "%.3e" % v[r]) for r in ("R1", "R2", "R3", "R4")]
-        spline = ("B-spline vs polyline", "%.3e mm" % v["Deviation"]) if discrete else \
-            ("B-spline deviation", "%.3e mm (tolerance %.3g)" % (v["Deviation"],
-                                                                 self.fit.options["tolerance"]))
-        rows += [("samples → fit", "%.3e mm" % v["FitDistance"]), spline,
-                 ("iterations", "%d%s" % (v["Iterations"], "" if v["Converged"] else " (not converged)"))]
-        body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (html.escape(a), html.escape(b))
-                       for a, b in rows)
-        self.form.resultsLabel.setText("<table>%s</table>" % body)
+        self.form.resultsLabel.setText(results_table(result_rows(v, self.fit.options["tolerance"])))
+        self.form.resultsLabel.setToolTip(RESULTS_TIP)
 
     def show_error(self, message):
         App.Console.PrintError("Elastica: %s\n" % message)
@@ -164,7 +253,7 @@ class SinglePage:
         obj.Proxy.cache = (obj.Proxy.inputs_key(obj, fit.sampled, fit_feature.options_of(obj)), fit)
         obj.ViewObject.ShowComb = self.form.showCombBox.isChecked()
         obj.ViewObject.ShowSourceComb = self.form.showSourceCombBox.isChecked()
-        obj.recompute()
+        obj.Document.recompute()  # obj.recompute() would leave it Touched
 
     def record_macro(self, choice, opts):
         """Macro lines that redo what OK did (recorded, not run again)."""

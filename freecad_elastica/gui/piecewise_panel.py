@@ -3,7 +3,10 @@
 Shown by Fit Piecewise Elastica, by the panel's mode box, and when editing a
 feature in piecewise mode (an ElasticaFit, or an older ElasticaPiecewise).
 A piecewise fit can take a minute, so the page fits when "Fit" is pressed
-(or on OK when it has not fitted yet), never on every change.  The pieces
+(or on OK when it has not fitted yet), never on every change, and the fit
+runs in another process (fit_worker): a busy bar, the time and the single
+fits tried so far show meanwhile, "Stop" (or Cancel, or leaving the page)
+kills it; OK pressed during a fit applies the fit when it ends.  The pieces
 are drawn as a preview outside the document and listed in the segment
 table, which "Export" writes as CSV or JSON.  The panel
 (task_panel.FitTaskPanel) owns the buttons and the transaction.  The model
@@ -21,12 +24,38 @@ import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
 from ..app import piecewise_api, piecewise_fit, piecewise_input
-from . import coin_lines, resources
+from . import coin_lines, fit_worker, preferences, resources
 
 #: table columns shown (the export writes all of them)
 SHOWN = ("index", "length", "k", "start_angle_deg", "end_angle_deg", "min_bend_radius",
          "inflection", "max_deviation")
+#: their headers and header tooltips (the CSV export keeps the table's own keys)
+HEADERS = ("#", "length (mm)", "k", "start (°)", "end (°)", "min bend radius (mm)",
+           "inflection", "largest distance (mm)")
+HEADER_TIPS = ("Piece number, from the start of your curve",
+               "Arc length of the piece",
+               "Elliptic modulus: the piece's shape (∞ for a circular arc)",
+               "Direction at the piece's start, from the sketch's x axis",
+               "Direction at the piece's end, from the sketch's x axis",
+               "Smallest radius of curvature along the piece (the tightest bend)",
+               "Whether the piece changes its bending side inside",
+               "Farthest distance of your curve from this piece")
+CONTINUITY_WORDS = {"G0": "G0: pieces share their ends", "G1": "G1: shared ends and tangents",
+                    "G2": "G2: shared ends, tangents and curvature"}
 COLORS = ((0.1, 0.4, 0.85), (0.1, 0.6, 0.3))
+
+
+def release_items(table):
+    """Empty ``table`` by taking its items (cells and headers) back, so that Python
+    deletes them and forgets their wrappers.  Items the table deleted itself (clear(),
+    or the table's own end) would leave their wrappers registered, and a widget
+    later made at such an address came back to Python as that QTableWidgetItem."""
+    for row in range(table.rowCount()):
+        for col in range(table.columnCount()):
+            table.takeItem(row, col)
+    for col in range(table.columnCount()):
+        table.takeHorizontalHeaderItem(col)
+    table.setRowCount(0)
 
 
 class PiecewisePreview:
@@ -68,12 +97,13 @@ class PiecewisePage:
         self.source, self.subnames, self.feature = source, list(subnames), feature
         self.fit, self.fit_opts = None, None
         self.preview = PiecewisePreview()
-        self.form = Gui.PySideUic.loadUi(resources.ui_file("piecewise_panel"))
+        self.form = resources.load_ui("piecewise_panel")
         # a feature holds the piecewise options under its class's names (Proxy.piecewise)
         self.props = getattr(getattr(feature, "Proxy", None), "piecewise", None)
         self.add_model_box(feature is None or "model" in self.props.property_of)
         try:
-            opts = piecewise_fit.options() if feature is None else self.props.options_of(feature)
+            opts = piecewise_fit.options(**preferences.piecewise_defaults()) if feature is None \
+                else self.props.options_of(feature)
         except ValueError:  # e.g. G2 with the discrete model, set in the property editor
             opts = self.props.options_of(feature, continuity="G1")
         self.spline_tolerance = opts["spline_tolerance"]
@@ -87,7 +117,10 @@ class PiecewisePage:
             if hasattr(fit, "bsplines"):  # the feature's last piecewise fit, even in single mode
                 self.fit, self.fit_opts = fit, dict(fit.options)
                 self.show_result()
+        self.job, self.job_opts, self.job_curve, self.then = None, None, None, None
+        self.set_busy(False)
         self.form.fitButton.clicked.connect(self.refit)
+        self.form.stopButton.clicked.connect(self.stop)
         self.form.exportButton.clicked.connect(self.export)
 
     def add_model_box(self, enabled):
@@ -97,13 +130,20 @@ class PiecewisePage:
         self.model_box.setToolTip("discrete: Graiff Zurita-Kajiwara pieces (G0 or G1), "
                                   "each written as a B-spline through its vertices")
         self.form.fitGroup.layout().insertRow(2, "Model", self.model_box)
+        resources.fit_narrow(self.form)
 
     # shown and hidden by the panel's mode box
     def activate(self):
         self.preview.show(self.fit)  # no fit here: it can take a minute, "Fit" starts it
 
     def deactivate(self):
+        self.stop(quiet=True)
         self.preview.clear()
+
+    def dispose(self):
+        """The panel closes: its form goes next (see release_items)."""
+        self.deactivate()
+        release_items(self.form.segmentTable)
 
     def set_widgets(self, opts):
         f = self.form
@@ -135,53 +175,126 @@ class PiecewisePage:
         return all(self.fit_opts[k] == opts[k] for k in opts if k != "construction")
 
     def refit(self):
+        """Start a fit with the current options in the background (True if it started)."""
+        self.stop(quiet=True)
         self.fit, self.fit_opts = None, None
         self.form.exportButton.setEnabled(False)
-        QtGui.QApplication.setOverrideCursor(QtCore.Qt.WaitCursor)
+        self.preview.clear()
         try:
             opts = self.options()  # G2 with the discrete model is refused here, shown below
             curve = piecewise_input.planar_curve(self.source, self.subnames, opts["samples"])
-            self.fit = piecewise_fit.fit_planar(curve, opts)
-            self.fit_opts = dict(opts)
-            self.show_result()
+            request = piecewise_fit.engine_request(curve.points, opts, curve.closed)
         except ValueError as exc:  # FitInputError, ElasticaError: the user can fix these
             self.show_error(str(exc))
+            return False
         except Exception as exc:  # a bug: report it, keep the panel usable
             App.Console.PrintError(traceback.format_exc())
             self.show_error("unexpected error (details in the report view): %s" % exc)
-        finally:
-            QtGui.QApplication.restoreOverrideCursor()
+            return False
+        self.job_opts, self.job_curve = dict(opts), curve
+        self.job = fit_worker.EngineJob(request, self._job_done, self._job_progress)
+        self.set_busy(True)
+        self.job.start()
+        return True
+
+    @property
+    def busy(self):
+        return self.job is not None
+
+    def set_busy(self, busy):
+        f = self.form
+        for w in (f.progressBar, f.stopButton, f.progressLabel):
+            w.setVisible(busy)
+        f.fitButton.setText("Fit again" if busy else "Fit")
+        if busy:
+            f.progressLabel.setText("Fitting in the background…")
+            f.resultsLabel.setText("")
+            release_items(f.segmentTable)
+
+    def _job_progress(self, fits, seconds):
+        text = "Fitting in the background… %.0f s" % seconds
+        if fits:
+            text += ", %d single-piece fits tried" % fits
+        self.form.progressLabel.setText(text)
+
+    def _job_done(self, reply):
+        opts, curve, then = self.job_opts, self.job_curve, self.then
+        self.job, self.then = None, None
+        self.set_busy(False)
+        try:
+            if not reply["ok"]:
+                if not reply.get("user_error"):
+                    App.Console.PrintError("Elastica: %s\n" % reply["message"])
+                    raise RuntimeError(reply["message"].strip().splitlines()[-1])
+                raise ValueError(reply["message"])
+            self.fit = piecewise_fit.PlanarPiecewise(curve, reply["result"], opts)
+            self.fit_opts = opts
+            self.show_result()
+        except ValueError as exc:
+            self.show_error(str(exc))
+        except Exception as exc:
+            App.Console.PrintError(traceback.format_exc())
+            self.show_error("unexpected error (details in the report view): %s" % exc)
         self.preview.show(self.fit)
+        if then is not None and self.fit is not None:
+            then()
+
+    def stop(self, *args, quiet=False):
+        """Kill a running fit; the document was never touched by it."""
+        if self.job is None:
+            return
+        job, self.job, self.then = self.job, None, None
+        job.cancel()
+        self.set_busy(False)
+        if not quiet:
+            self.form.resultsLabel.setText("Fit stopped after %.1f s; nothing was changed."
+                                           % job.elapsed())
+
+    def wait(self, timeout=600.0):
+        """Run the event loop until the fit in progress ends (for macros and tests)."""
+        import time
+        end = time.monotonic() + timeout
+        while self.job is not None and time.monotonic() < end:
+            QtGui.QApplication.processEvents(QtCore.QEventLoop.AllEvents, 50)
+            time.sleep(0.01)
         return self.fit is not None
 
-    def current(self):
+    def current(self, then=None):
+        """The fit for the current options, or None: then a fit is started (or one is
+        running) and ``then()`` is called once it succeeds."""
         try:
             opts = self.options()
         except ValueError as exc:
             self.show_error(str(exc))
             return None
-        if not self._same_fit(opts) and not self.refit():
-            return None
-        self.fit.options = opts
-        return self.fit
+        if self.job is None and self._same_fit(opts):
+            self.fit.options = opts
+            return self.fit
+        if self.job is None or self.job_opts != opts:
+            if not self.refit():
+                return None
+        self.then = then
+        return None
 
     def show_result(self):
         fit = self.fit
         r = fit.result
-        rows = [("pieces", "%d%s" % (len(r.segments), " (closed loop)" if fit.closed else "")),
-                ("continuity", r.continuity),
-                ("max deviation", "%.3e mm (tolerance %.3g)" % (r.max_distance,
-                                                                fit.options["tolerance"])),
-                ("B-splines vs pieces", "%.3e mm" % max(fit.deviations)),
-                ("status", "converged" if r.converged else "not converged: " + r.message)]
-        body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (html.escape(a), html.escape(b))
-                       for a, b in rows)
+        rows = [("<b>largest distance to your curve</b>", "%.3g mm (tolerance %g mm)"
+                 % (r.max_distance, fit.options["tolerance"])),
+                ("pieces", "%d%s" % (len(r.segments), " (closed loop)" if fit.closed else "")),
+                ("joins", CONTINUITY_WORDS.get(r.continuity, r.continuity)),
+                ("B-splines within", "%.2g mm of the pieces" % max(fit.deviations)),
+                ("status", "within the tolerance and limits" if r.converged
+                 else "not converged: " + r.message)]
+        body = "".join("<tr><td>%s</td><td>%s</td></tr>" % (a, html.escape(b)) for a, b in rows)
         self.form.resultsLabel.setText("<table>%s</table>" % body)
         table = piecewise_api.segment_table(fit)
         widget = self.form.segmentTable
-        widget.clear()
+        release_items(widget)
         widget.setColumnCount(len(SHOWN))
-        widget.setHorizontalHeaderLabels(list(SHOWN))
+        widget.setHorizontalHeaderLabels(list(HEADERS))
+        for j, tip in enumerate(HEADER_TIPS):
+            widget.horizontalHeaderItem(j).setToolTip(tip)
         widget.setRowCount(len(table.rows))
         for i, row in enumerate(table.rows):
             for j, col in enumerate(SHOWN):
@@ -196,7 +309,7 @@ class PiecewisePage:
 
     def show_error(self, message):
         App.Console.PrintError("Elastica: %s\n" % message)
-        self.form.segmentTable.setRowCount(0)
+        release_items(self.form.segmentTable)
         self.form.resultsLabel.setText(
             "<span style='color:#b00020'><b>Cannot fit:</b> %s</span>" % html.escape(message))
 
@@ -230,7 +343,7 @@ class PiecewisePage:
             obj.Mode = "piecewise"
         self.props.set_options(obj, fit.options)
         obj.Proxy.adopt_pieces(obj, fit)
-        obj.recompute()
+        obj.Document.recompute()  # obj.recompute() would leave it Touched
 
     def record_macro(self, choice, opts):
         record = getattr(Gui, "doCommandSkip", None) or (lambda line: App.Console.PrintLog(line + "\n"))

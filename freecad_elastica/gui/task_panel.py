@@ -47,7 +47,7 @@ class FitTaskPanel:
     def _container(self):
         """Mode box over a stack of the pages' forms (every form from its .ui file: a
         widget made in Python and deleted by the task dialog would leave a stale wrapper)."""
-        form = Gui.PySideUic.loadUi(resources.ui_file("fit_mode_panel"))
+        form = resources.load_ui("fit_mode_panel")
         for mode in MODES:
             if mode in self.pages:
                 form.stack.addWidget(self.pages[mode].form)
@@ -94,9 +94,9 @@ class FitTaskPanel:
 
     def accept(self):
         page = self.page
-        fit = page.current()
+        fit = page.current(then=self.accept)
         if fit is None:
-            return False  # the reason is on the page; keep the panel open
+            return False  # the reason is on the page, or a fit runs and OK follows it
         doc = self.source.Document
         try:
             if self.feature is None:
@@ -130,13 +130,13 @@ class FitTaskPanel:
     def reject(self):
         if self.feature is not None:
             self.source.Document.abortTransaction()
-            self.feature.recompute()
+            self.source.Document.recompute()  # feature.recompute() would leave it Touched
         self.close()
         return True
 
     def close(self):
         for page in self.pages.values():
-            page.deactivate()
+            getattr(page, "dispose", page.deactivate)()
         Gui.Control.closeDialog()
         if self.feature is not None and Gui.ActiveDocument is not None:
             Gui.ActiveDocument.resetEdit()

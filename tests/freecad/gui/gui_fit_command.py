@@ -27,8 +27,16 @@ def check(name, ok, detail=""):
 
 
 def settle(n=5):
+    """Process events, then wait while a panel shows its busy bar (fits run in the background)."""
+    import time
+    from PySide import QtGui
     for _ in range(n):
         Gui.updateGui()
+    end = time.monotonic() + 300
+    while time.monotonic() < end and any(
+            b.isVisible() for b in Gui.getMainWindow().findChildren(QtGui.QProgressBar, "progressBar")):
+        Gui.updateGui()
+        time.sleep(0.01)
 
 
 def panel_widgets():
@@ -79,7 +87,8 @@ def main():
     form, buttons = panel_widgets()
     check("task panel open", form is not None and buttons is not None)
     text = form.findChild(__import__("PySide").QtGui.QLabel, "resultsLabel").text()
-    check("panel shows deviation and residuals", "B-spline deviation" in text and "R4" in text, text[:80])
+    check("panel shows the distance to the curve, in mm, and the residuals",
+          "largest distance to your curve" in text and " mm" in text and "R4" in text, text[:80])
     form.findChild(__import__("PySide").QtGui.QCheckBox, "showCombBox").setChecked(True)
     settle()
     os.makedirs(OUT, exist_ok=True)

@@ -30,8 +30,16 @@ def check(name, ok, detail=""):
 
 
 def settle(n=5):
+    """Process events, then wait while a panel shows its busy bar (fits run in the background)."""
+    import time
+    from PySide import QtGui
     for _ in range(n):
         Gui.updateGui()
+    end = time.monotonic() + 300
+    while time.monotonic() < end and any(
+            b.isVisible() for b in Gui.getMainWindow().findChildren(QtGui.QProgressBar, "progressBar")):
+        Gui.updateGui()
+        time.sleep(0.01)
 
 
 def panel(name):
@@ -41,6 +49,15 @@ def panel(name):
     boxes = [b for b in mw.findChildren(QtGui.QDialogButtonBox) if b.isVisible()
              and b.button(QtGui.QDialogButtonBox.Ok) is not None]
     return (forms[0] if forms else None), (boxes[0] if boxes else None)
+
+
+def wait_until(predicate, timeout):
+    import time
+    end = time.monotonic() + timeout
+    while not predicate() and time.monotonic() < end:
+        settle(1)
+        time.sleep(0.02)
+    return bool(predicate())
 
 
 def press(box, which):
@@ -54,6 +71,10 @@ def select(*picks):
     for obj, *sub in picks:
         Gui.Selection.addSelection(obj, *sub)
     settle()
+
+
+def touched(doc):
+    return [o.Name for o in doc.Objects if "Touched" in o.State or "Invalid" in o.State]
 
 
 def angle(v):
@@ -81,7 +102,10 @@ def piecewise(doc):
     check("piecewise: task panel open", form is not None and buttons is not None)
     form.findChild(QtGui.QSpinBox, "samplesBox").setValue(120)
     form.findChild(QtGui.QPushButton, "fitButton").click()
-    settle()
+    Gui.updateGui()  # not settle(): that waits for the fit
+    bar = form.findChild(QtGui.QProgressBar, "progressBar")
+    check("piecewise: fitting in the background", bar.isVisible())
+    check("piecewise: the fit ends", wait_until(lambda: not bar.isVisible(), 300))
     table = form.findChild(QtGui.QTableWidget, "segmentTable")
     rows = table.rowCount()
     check("piecewise: the table lists the pieces", rows >= 2, rows)
@@ -164,6 +188,7 @@ def edit_modes(doc, feat, rows):
     check("mode: OK in single mode", feat.Mode == "single" and feat.Kind != "piecewise"
           and feat.Pieces == 0 and len(feat.Shape.Edges) == 1, (feat.Mode, feat.Kind, feat.Status))
     check("mode: the edit is one undo step", doc.UndoCount == undo + 1, doc.UndoCount - undo)
+    check("mode: nothing left Touched after OK", not touched(doc), touched(doc))
     # back to piecewise: the pieces are still known, the table shows without fitting
     Gui.ActiveDocument.setEdit(feat.Name, 0)
     settle()
@@ -175,6 +200,7 @@ def edit_modes(doc, feat, rows):
     press(buttons, "Ok")
     check("mode: OK in piecewise mode", feat.Mode == "piecewise" and feat.Pieces == rows
           and len(feat.Shape.Edges) == rows, (feat.Mode, feat.Status))
+    check("mode: nothing Touched after OK (piecewise)", not touched(doc), touched(doc))
     doc.undo()
     doc.recompute()
     check("mode: undo goes back to single", feat.Mode == "single" and feat.Pieces == 0,
@@ -206,7 +232,8 @@ def legacy(doc, feat, rows):
     form, buttons = panel("ElasticaPiecewisePanel")
     check("legacy: piecewise page only", form is not None and box is not None
           and not box.isEnabled())
-    press(buttons, "Ok")
+    press(buttons, "Ok")  # OK fits first if the page holds no fit, then applies it
+    wait_until(lambda: panel("ElasticaPiecewisePanel")[0] is None, 300)
     check("legacy: edit applied", panel("ElasticaPiecewisePanel")[0] is None
           and old.Status.startswith("ok") and old.Pieces == rows, old.Status)
 
@@ -259,6 +286,7 @@ def between_ends(doc):
     wire = [w for w in feat.Shape.SubShapes if w.ShapeType == "Wire"]
     check("design: edit applied", feat.N == 12 and wire and len(wire[0].Edges) == 13,
           (feat.N, len(wire[0].Edges) if wire else None))
+    check("design: nothing Touched after OK", not touched(doc), touched(doc))
     sk.movePoint(0, 2, App.Vector(10, 5, 0))
     doc.recompute()
     v = feat.Shape.Vertexes
