@@ -85,7 +85,7 @@ def _fit_piecewise():
     return func
 
 
-def engine_request(points, opts, closed):
+def engine_request(points, opts, closed, start=None):
     """The engine call for (n, 2) ``points`` with ``opts``, as plain data:
     ``{"call": "piecewise", "args": ..., "kwargs": ...}`` (app/engine_job.py runs it
     in another process)."""
@@ -97,13 +97,16 @@ def engine_request(points, opts, closed):
         kwargs["compare_bisection"] = False  # §5's bisection is for the bench, not for users
     if opts["model"] != "continuous":  # only then, so an engine without ``model`` still runs
         kwargs["model"] = opts["model"]
+    if start is not None and "start" in inspect.signature(_fit_piecewise()).parameters:
+        kwargs["start"] = list(start)  # the earlier chain: refitted at once after a small edit
     return {"call": "piecewise", "args": (np.asarray(points, float), opts["tolerance"]),
             "kwargs": kwargs}
 
 
-def run_engine(points, opts, closed):
-    """The engine's piecewise fit of (n, 2) ``points`` with ``opts``, in this process."""
-    request = engine_request(points, opts, closed)
+def run_engine(points, opts, closed, start=None):
+    """The engine's piecewise fit of (n, 2) ``points`` with ``opts``, in this process
+    (``start``: the pieces of an earlier fit of this curve, see :func:`engine_request`)."""
+    request = engine_request(points, opts, closed, start)
     return _fit_piecewise()(*request["args"], **request["kwargs"])
 
 
@@ -264,9 +267,10 @@ def table_json(table, indent=2):
     return json.dumps(_finite_or_none(table.to_dict()), indent=indent, allow_nan=False)
 
 
-def fit_planar(curve, opts):
-    """Fit ``curve`` (piecewise_input.planar_curve) with ``opts`` (from :func:`options`)."""
-    result = run_engine(curve.points, opts, curve.closed)
+def fit_planar(curve, opts, start=None):
+    """Fit ``curve`` (piecewise_input.planar_curve) with ``opts`` (from :func:`options`);
+    ``start``: the pieces of an earlier fit of the same curve before a small edit."""
+    result = run_engine(curve.points, opts, curve.closed, start)
     return PlanarPiecewise(curve, result, opts)
 
 

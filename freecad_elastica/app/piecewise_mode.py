@@ -170,10 +170,39 @@ def current_fit(memory, obj, props):
         fit = piecewise_fit.PlanarPiecewise(curve, StoredResult(json.loads(obj.PiecesData)), opts)
         fit.table_json = obj.SegmentTable
     else:
-        fit = piecewise_fit.fit_planar(curve, opts)
+        start = warm_start(memory, obj, key)
+        fit = piecewise_fit.fit_planar(curve, opts, start=start)
         fit.table_json = piecewise_fit.table_json(fit.result.table)
     fit.key = key
     return fit
+
+
+def warm_start(memory, obj, key):
+    """The earlier chain's pieces to refit from when only the source's shape moved (the
+    same options, open or closed, plane and sample count as ``key``), else None.
+
+    The engine then refits those pieces with their joins (``fit_piecewise(start=...)``)
+    and searches afresh only if they miss the tolerance: after a pole is dragged the
+    recompute takes a fraction of a second instead of the whole search.  Options that
+    changed (a looser tolerance may need fewer pieces) always search afresh.
+    """
+    if memory is not None and getattr(memory, "key", None):
+        previous, result = memory.key, memory.result
+    elif obj.PiecesData and obj.InputsKey:
+        previous, result = obj.InputsKey, None
+    else:
+        return None
+    if " " not in previous or previous.split(" ", 1)[0] != key.split(" ", 1)[0]:
+        return None
+    before, now = json.loads(previous.split(" ", 1)[1]), json.loads(key.split(" ", 1)[1])
+    if before["n"] != now["n"] or before["placement"] != now["placement"]:
+        return None
+    if result is None:
+        result = StoredResult(json.loads(obj.PiecesData))
+    if getattr(result, "model", "continuous") != "continuous" \
+            or piecewise_discrete.is_discrete(result):
+        return None
+    return [seg.elastica for seg in result.segments]
 
 
 def result_values(fit):

@@ -11,6 +11,6 @@ from .test_feature import TestElasticaFit  # noqa: F401
 from .test_bad_input import TestDocumentUntouched  # noqa: F401
 from .test_comb import TestComb, TestFitComb  # noqa: F401
 from .test_fit_output import TestPartEdgeToSketch  # noqa: F401
-from .test_fit_piecewise_mode import TestModeMigrationAndRefusals  # noqa: F401
+from .test_fit_piecewise_mode import TestModeMigrationAndRefusals, TestWarmRecompute  # noqa: F401
 from .test_failure_state import FailureStateTest  # noqa: F401
 from .test_property_layout import PropertyLayoutTest  # noqa: F401

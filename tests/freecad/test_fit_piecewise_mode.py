@@ -184,3 +184,35 @@ class TestModeMigrationAndRefusals(DocTestCase):
         self.assertEqual(feat.Kind, "failed")
         self.assertIn("G2 is not available with the discrete model", feat.Status)
         self.assertTrue(feat.Shape.isNull())
+
+
+class TestWarmRecompute(DocTestCase, ModeChecks):
+    """A pole dragged a little: the recompute refits the stored chain (issue 15, 6)."""
+
+    def test_small_pole_move_refits_the_stored_chain(self):
+        from .support import S_BEZIER, bezier_bspline
+        sk = bezier_sketch(self.doc, S_BEZIER)
+        feat = freecad_elastica.make_fit(sk, mode="piecewise", tolerance=0.1, samples=200)
+        first_pieces = feat.Pieces
+        self.assertGreaterEqual(first_pieces, 2)
+        moved = [list(p) for p in S_BEZIER]
+        moved[1][1] += 0.4                 # 0.4 mm of a ~150 mm curve
+        spy = Spy()
+        with spy.patch():
+            sk.Geometry = [bezier_bspline(moved)]
+            self.doc.recompute()
+        result, = spy.results
+        self.assertTrue(result.message.startswith("refitted from the start chain"), result.message)
+        self.assertEqual(result.single_fits, 0)
+        self.assertEqual(feat.Pieces, first_pieces)
+        self.check_feature(feat, result, False)
+        self.check_source_covered(piecewise_api.write_piecewise_sketch(self.doc, feat.Proxy.fit),
+                                  sk, feat.FitTolerance + feat.Tolerance)
+        # a changed option searches afresh (a looser tolerance may need fewer pieces)
+        spy = Spy()
+        with spy.patch():
+            feat.FitTolerance = 0.5
+            self.doc.recompute()
+        result, = spy.results
+        self.assertFalse(result.message.startswith("refitted"), result.message)
+        self.assertGreater(result.single_fits, 0)
