@@ -45,10 +45,10 @@ def assert_joins(curves, closed, L, g2=False):
         pa = np.asarray(a.points(np.array([1.0])))[0]
         pb = np.asarray(b.points(np.array([0.0])))[0]
         assert np.hypot(*(pa - pb)) <= 1e-9 * L, "point gap at join %d" % i
-        d = float(a.tangent_angle(1.0)) - float(b.tangent_angle(0.0))
+        d = float(a.tangent_angle(1.0)[0]) - float(b.tangent_angle(0.0)[0])
         assert abs(math.remainder(d, 2 * math.pi)) <= 1e-9, "tangent jump at join %d" % i
         if g2:
-            ka, kb = float(a.curvature(1.0)), float(b.curvature(0.0))
+            ka, kb = float(a.curvature(1.0)[0]), float(b.curvature(0.0)[0])
             assert abs(ka - kb) * L <= 1e-9 * max(1.0, abs(ka) * L), "curvature jump at %d" % i
 
 

@@ -49,9 +49,9 @@ def join_errors(res):
     for a, b in zip(pieces, pieces[1:] + pieces[:1]):
         pa, pb = np.asarray(a.points(np.array([1.0])))[0], np.asarray(b.points(np.array([0.0])))[0]
         gaps.append(float(np.hypot(*(pa - pb))))
-        angles.append(abs(math.remainder(float(a.tangent_angle(1.0)) - float(b.tangent_angle(0.0)),
+        angles.append(abs(math.remainder(float(a.tangent_angle(1.0)[0]) - float(b.tangent_angle(0.0)[0]),
                                          2.0 * math.pi)))
-        curv.append(abs(float(a.curvature(1.0)) - float(b.curvature(0.0))))
+        curv.append(abs(float(a.curvature(1.0)[0]) - float(b.curvature(0.0)[0])))
     return max(gaps), max(angles), max(curv)
 
 
@@ -63,7 +63,7 @@ def check_chain(res, pts, continuity):
     if continuity != "G0":
         assert angle <= 1e-9
     if continuity == "G2":
-        assert curv <= 1e-9 * max(abs(float(s.elastica.curvature(0.5))) for s in res.segments)
+        assert curv <= 1e-9 * max(abs(float(s.elastica.curvature(0.5)[0])) for s in res.segments)
     # strict JSON, both the table and the whole result
     json.loads(res.table.to_json())
     json.loads(json.dumps(res.to_dict(), allow_nan=False))

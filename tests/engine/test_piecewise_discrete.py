@@ -117,9 +117,9 @@ def check_chain(pts, tol, cont, res, closed, g1=True):
     # θ is carried along each polyline from θ₀ by the links alone (3.2)
     for i, (seg, g) in enumerate(zip(res.segments, polys)):
         theta = vertex_tangents(float(seg.elastica.theta(len(g))[0]), g)
-        a0 = float(curves[i].tangent_angle(0.0))
-        a1 = float(curves[(i + 1) % m].tangent_angle(0.0)) if (closed or i + 1 < m) \
-            else float(curves[-1].tangent_angle(1.0))
+        a0 = float(curves[i].tangent_angle(0.0)[0])
+        a1 = float(curves[(i + 1) % m].tangent_angle(0.0)[0]) if (closed or i + 1 < m) \
+            else float(curves[-1].tangent_angle(1.0)[0])
         assert abs(math.remainder(theta[0] - a0, 2 * math.pi)) <= 1e-9, "start of %d" % i
         assert abs(math.remainder(theta[-1] - a1, 2 * math.pi)) <= 1e-9, "end of %d" % i
 

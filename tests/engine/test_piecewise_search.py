@@ -80,19 +80,19 @@ def test_homotopy_makes_a_g1_chain_curvature_continuous():
         d = seg.elastica.to_dict()
         d.update(S=d["S"] / L, x0=(d["x0"] - centre[0]) / L, y0=(d["y0"] - centre[1]) / L)
         chain.append(Elastica.from_dict(d))
-    jump = abs(float(chain[0].curvature(1.0)) - float(chain[1].curvature(0.0)))
+    jump = abs(float(chain[0].curvature(1.0)[0]) - float(chain[1].curvature(0.0)[0]))
     assert jump > 1.0  # the G1 chain's curvature jumps (normalized units)
-    a0, a1 = float(chain[0].tangent_angle(0.0)), float(chain[1].tangent_angle(1.0))
+    a0, a1 = float(chain[0].tangent_angle(0.0)[0]), float(chain[1].tangent_angle(1.0)[0])
     ends = Ends(P[0].copy(), a0, P[-1].copy(), a1)
     out = homotopy_g2(chain, P, closed=False, ends=ends, limits=BladeLimits(), scale=4.0 / L)
     a, b = out.pieces
     pa, pb = np.asarray(a.points(np.array([1.0])))[0], np.asarray(b.points(np.array([0.0])))[0]
     assert np.hypot(*(pa - pb)) <= 1e-9
-    assert abs(float(a.tangent_angle(1.0)) - float(b.tangent_angle(0.0))) <= 1e-9
-    assert abs(float(a.curvature(1.0)) - float(b.curvature(0.0))) <= 1e-9
+    assert abs(float(a.tangent_angle(1.0)[0]) - float(b.tangent_angle(0.0)[0])) <= 1e-9
+    assert abs(float(a.curvature(1.0)[0]) - float(b.curvature(0.0)[0])) <= 1e-9
     # held ends stay held
     assert np.hypot(*(np.asarray(a.points(np.array([0.0])))[0] - P[0])) <= 1e-9
-    assert abs(float(b.tangent_angle(1.0)) - a1) <= 1e-9
+    assert abs(float(b.tangent_angle(1.0)[0]) - a1) <= 1e-9
     # and the chain still follows the curve: 4.6 mm measured (the G1 chain: 2.7 mm)
     assert two_sided(out.pieces, P) * L < 6.0
 
@@ -118,7 +118,7 @@ def test_lawson_reweighting_lowers_the_largest_distance(monkeypatch):
     # the held ends are still held
     e = weighted.pieces[0]
     assert np.hypot(*(np.asarray(e.points(np.array([0.0])))[0] - P[0])) <= 1e-9
-    assert abs(float(e.tangent_angle(1.0)) - ends.end_angle) <= 1e-9
+    assert abs(float(e.tangent_angle(1.0)[0]) - ends.end_angle) <= 1e-9
 
 
 def test_merge_pass_removes_an_unneeded_join():
