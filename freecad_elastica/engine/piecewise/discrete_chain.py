@@ -186,10 +186,25 @@ def _joins(pieces, closed):
 
 
 def _target(piece, start, end, samples):
-    """[start, samples…, end]; too few samples are replaced by points of the continuous piece."""
+    """[start, samples…, end]; too few samples are replaced by points of the continuous piece.
+
+    A sample much nearer a join than the samples are to each other is left out: a join
+    that sits beside the samples (within the tolerance, 0.04 mm off a 3.2 mm spacing on a
+    circle fitted by an elastica and an arc) would make the polyline turn back there
+    within one chord, and no equal chords then reach its end.
+    """
+    if len(samples) > 2:
+        spacing = float(np.median(np.hypot(*np.diff(samples, axis=0).T)))
+        far = ((np.hypot(*(samples - start).T) > NEAR_JOIN * spacing)
+               & (np.hypot(*(samples - end).T) > NEAR_JOIN * spacing))
+        samples = samples[far]
     if len(samples) < MIN_POINTS - 2:
         samples = np.asarray(piece.points(np.linspace(0.0, 1.0, MIN_POINTS + 1)[1:-1]))
     return np.vstack([start, samples, end])
+
+
+#: a sample nearer a join than this part of the sample spacing is left out of a target
+NEAR_JOIN = 0.25
 
 
 def _vertex_count(piece, tol):
