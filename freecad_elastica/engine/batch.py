@@ -11,8 +11,9 @@ a list sorted by size or difficulty still gives chunks of similar cost), one
 results are put back by index, so the returned list is in input order.  A
 curve that ``fit`` rejects (:class:`~.errors.ElasticaError`) leaves that
 exception instance in its slot and the other curves are still fitted; any
-other exception is a bug and propagates (the chunks not yet started are
-cancelled first).
+other exception is a bug: the chunks not yet started are cancelled and the
+entry point's guard reports it as an "internal error" ElasticaError with the
+bug chained as its cause (:mod:`.guard`).
 """
 
 import inspect
@@ -22,6 +23,7 @@ import numpy as np
 
 from .continuous.fit import fit
 from .errors import ElasticaError
+from .guard import public
 
 #: most curves sent in one task: a fit costs ~0.05–2 s, a task's round trip
 #: ~1 ms (process pool) to a few ms (Dask), so 4 curves keep the overhead
@@ -94,6 +96,7 @@ def _check_options(fit_options):
                ", ".join(FIT_OPTIONS)))
 
 
+@public("fit_many")
 def fit_many(curves, *, executor=None, **fit_options):
     """Fit one elastica to each curve of ``curves``; a list in input order.
 

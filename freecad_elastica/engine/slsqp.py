@@ -123,7 +123,8 @@ def minimize(fun, x0, *, eq=None, n_eq=0, lower=None, upper=None, ftol_rel=1e-15
         x, f, viol = best["x"], best["f"], best["viol"]
         message = "roundoff-limited: kept the best feasible point found"
         converged = np.isfinite(f)
-    except (RuntimeError, ValueError) as exc:  # nlopt.ForcedStop or bad numbers inside SLSQP
+    # nlopt.ForcedStop derives from Exception, not RuntimeError, in NLopt 2.7.1
+    except (RuntimeError, ValueError, nlopt.ForcedStop) as exc:  # or bad numbers inside SLSQP
         x, f, viol = best["x"], best["f"], best["viol"]
         message = "SLSQP stopped (%s): kept the best feasible point found" % (
             failure.get("error", exc))

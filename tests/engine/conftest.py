@@ -27,3 +27,30 @@ def _rank(item):
 
 def pytest_collection_modifyitems(session, config, items):
     items.sort(key=_rank)   # stable: the rest keep their order
+
+
+# --------------------------------------------------------------------------- internal errors
+# An entry point's last guard (engine/guard.py) turns an unexpected exception into an
+# ElasticaError "internal error in …; please report".  Reaching it is a bug: every test
+# fails when it happens, even if the test itself catches ElasticaError.  A test that
+# provokes it on purpose asks for the ``internal_errors`` fixture and empties the list.
+
+import pytest  # noqa: E402
+
+from freecad_elastica.engine import guard  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def internal_errors():
+    seen = []
+
+    def hook(entry, exc):
+        seen.append("%s: %s: %s" % (entry, type(exc).__name__, exc))
+
+    guard.INTERNAL_ERROR_HOOKS.append(hook)
+    try:
+        yield seen
+    finally:
+        guard.INTERNAL_ERROR_HOOKS.remove(hook)
+    if seen:
+        pytest.fail("the internal-error guard was reached: %s" % "; ".join(seen))

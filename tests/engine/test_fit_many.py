@@ -134,14 +134,19 @@ def test_non_iterable_curves_are_refused():
         fit_many(42)
 
 
-def test_other_exceptions_propagate(monkeypatch):
-    """Only ElasticaError is kept in place; a bug anywhere else is raised."""
+def test_other_exceptions_become_internal_errors(monkeypatch, internal_errors):
+    """Only ElasticaError is kept in place; a bug anywhere else stops the batch with the
+    entry point's internal-error report, the bug chained as its cause (issue 12)."""
     def broken(points, **options):
         raise RuntimeError("bug")
 
     monkeypatch.setattr(batch, "fit", broken)
-    with pytest.raises(RuntimeError, match="bug"):
+    with pytest.raises(ElasticaError, match="internal error in fit_many") as info:
         fit_many(GOOD[:2])
+    assert isinstance(info.value.__cause__, RuntimeError)
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
-        with pytest.raises(RuntimeError, match="bug"):
+        with pytest.raises(ElasticaError, match="internal error in fit_many") as info:
             fit_many(GOOD[:2], executor=pool)
+    assert str(info.value.__cause__) == "bug"
+    assert len(internal_errors) == 2
+    internal_errors.clear()   # provoked on purpose

@@ -35,11 +35,20 @@ import numpy as np
 
 from .elliptic import _parity, evaluate, quarter_period
 from ..errors import ElasticaError
+from ..guard import inside_engine
+from ..inputs import show
 
 __all__ = ["basic_zeta", "basic_zeta_partials", "basic_theta", "Elastica", "PARAM_NAMES"]
 
 #: order of the seven control parameters
 PARAM_NAMES = ("k", "s0", "ell", "S", "phi", "x0", "y0")
+#: the largest k a user may construct (fits stay below 30; the evaluation multiplies by k)
+K_LIMIT = 1e6
+#: the largest |s| (times k when k > 1) at the ends: beyond, the period reduction of the
+#: Jacobi functions loses the phase (rounding of s grows as |s|·2⁻⁵³)
+S_LIMIT = 1e8
+#: the most samples ``points(n)`` makes
+MAX_SAMPLES = 10_000_000
 
 
 def _flat(s):
@@ -101,11 +110,29 @@ def basic_theta(ev, k):
 def _finite(name, value):
     try:
         value = float(value)
-    except (TypeError, ValueError):
-        raise ElasticaError("%s must be a number, got %r" % (name, value)) from None
+    except (TypeError, ValueError, OverflowError):
+        raise ElasticaError("%s must be a finite number, got %s" % (name, show(value))) from None
     if not math.isfinite(value):
         raise ElasticaError("%s must be finite, got %r" % (name, value))
     return value
+
+
+def _user_parameters(t):
+    """Curve parameters from a user: finite real numbers (a scalar or an array), else ElasticaError."""
+    if t is None or isinstance(t, (str, bytes, bool, np.bool_)):
+        raise ElasticaError("t must be a number or an array of numbers in [0, 1], got %r" % (t,))
+    try:
+        arr = np.asarray(t, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ElasticaError("t must be a number or an array of numbers in [0, 1], got %.60r"
+                            % (t,)) from None
+    if arr.size > MAX_SAMPLES:
+        raise ElasticaError("t has %d values; at most %d are evaluated at once"
+                            % (arr.size, MAX_SAMPLES))
+    if not np.all(np.isfinite(arr)):
+        raise ElasticaError("t must be finite (NaN or inf found at position %d)"
+                            % int(np.flatnonzero(~np.isfinite(arr.reshape(-1)))[0]))
+    return arr
 
 
 class Elastica:
@@ -129,6 +156,32 @@ class Elastica:
             raise ElasticaError("scale S must be > 0, got %r" % (self.S,))
         if self.ell == 0.0:
             raise ElasticaError("ell must be non-zero (a segment of zero length)")
+        if not inside_engine():
+            self._check_evaluable()
+
+    def _check_evaluable(self):
+        """Refuse parameters whose curve cannot be evaluated finitely (user construction only;
+        the fitters' trial steps are judged by their objective instead)."""
+        k = self.k
+        if math.isfinite(k) and k > K_LIMIT:
+            raise ElasticaError("k must be at most %g, got %r" % (K_LIMIT, k))
+        reach = max(abs(self.s0), abs(self.s0 + self.ell)) * (max(1.0, k) if math.isfinite(k)
+                                                               else 1.0)
+        if not reach <= S_LIMIT:
+            raise ElasticaError(
+                "s0 and s0 + ell must lie within %g (divided by k when k > 1) of 0, got s0 = %r, "
+                "ell = %r" % (S_LIMIT, self.s0, self.ell))
+        if not math.isfinite(self.length):
+            raise ElasticaError("the length |ell|·S overflows: ell = %r, S = %r"
+                                % (self.ell, self.S))
+        with np.errstate(all="ignore"):
+            probe = self.points(np.linspace(0.0, 1.0, 5))
+        if not (np.all(np.isfinite(probe)) and np.abs(probe).max() <= 1e300):
+            raise ElasticaError("these parameters give a curve that cannot be evaluated in "
+                                "floating point (coordinates overflow): %s" % self._text())
+
+    def _text(self):
+        return ", ".join("%s=%.6g" % (n, getattr(self, n)) for n in PARAM_NAMES)
 
     @staticmethod
     def _check_k(k):
@@ -249,6 +302,8 @@ class Elastica:
 
     # -------------------------------------------------------------- the curve
     def _s(self, t):
+        if not inside_engine():
+            t = _user_parameters(t)
         t = _flat(t)
         return t, self.s0 + self.ell * t
 
@@ -260,8 +315,9 @@ class Elastica:
     def points(self, t):
         """γ(t) as (n, 2); an int t means that many uniform samples of [0, 1]."""
         if isinstance(t, (int, np.integer)) and not isinstance(t, bool):
-            if t < 1:
-                raise ElasticaError("number of samples must be >= 1, got %d" % t)
+            if not 1 <= t <= MAX_SAMPLES:
+                raise ElasticaError("number of samples must be from 1 to %d, got %d"
+                                    % (MAX_SAMPLES, t))
             t = np.linspace(0.0, 1.0, int(t))
         _, s = self._s(t)
         return self.S * self._rotate(self._zeta(s)) + np.array([self.x0, self.y0])

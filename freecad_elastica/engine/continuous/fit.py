@@ -34,7 +34,9 @@ from .fit_stages import (K_MAX, NormalizedProblem, finish, geometric_lm, geometr
 from .fit_starts import shape_scan
 from .initializer import initial_guess
 from ..errors import ElasticaError
-from ..inputs import clean_points
+from ..guard import public
+from ..scaling import rescale_fit
+from ..inputs import angle_pair, clean_points, flag
 from ..sampled_geometry import dense_geometry, estimate_geometry
 from ..objective import r4
 from ..results import FitResult
@@ -220,6 +222,7 @@ def _check_max_iter(max_iter):
     return int(max_iter)
 
 
+@public("fit", rescale=rescale_fit, fix_endpoints=flag, fix_tangents=flag, tangents=angle_pair)
 def fit(points, *, fix_endpoints=False, fix_tangents=False, start=None, max_iter=None,
         tangents=None):
     """Fit one elastica segment to an ordered planar sample.

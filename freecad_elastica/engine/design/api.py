@@ -40,6 +40,8 @@ import math
 import numpy as np
 
 from ..errors import ElasticaError
+from ..guard import public
+from ..inputs import point2, real_number
 from .frames import PaperFrame, polyline
 from .result import DesignResult
 from .solve import solve, target_system
@@ -50,28 +52,25 @@ KINDS = ("classical", "similarity", "turn_limited", "similarity_turn_limited",
 SIMILARITY_KINDS = ("similarity", "similarity_turn_limited", "similarity_min_variation")
 #: Dense Newton costs O(N³) a step; beyond this N, ask for fewer links.
 MAX_N = 2048
+#: spans L = |end - start| accepted (beta's default for min_variation is 1e4 alpha / L^4)
+SPAN_RANGE = (1e-60, 1e60)
 
 
 def _number(name, value):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ElasticaError("%s must be a number, got %r" % (name, value)) from None
-    if not math.isfinite(v):
-        raise ElasticaError("%s must be finite, got %r" % (name, value))
-    return v
+    return real_number(name, value)
 
 
 def _point(name, value):
-    try:
-        arr = np.asarray(value, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise ElasticaError("%s must be an (x, y) pair, got %r" % (name, value)) from None
-    if arr.shape != (2,):
-        raise ElasticaError("%s must be an (x, y) pair, got %r" % (name, value))
-    if not np.all(np.isfinite(arr)):
-        raise ElasticaError("%s must be finite, got %r" % (name, value))
-    return arr
+    return point2(name, value)
+
+
+def _check_span(L):
+    """Refuse spans whose energies and multipliers (∝ L^-4 at most) cannot be represented."""
+    lo, hi = SPAN_RANGE
+    if L != 0.0 and not lo <= L <= hi:
+        raise ElasticaError(
+            "the distance between start and end must be from %g to %g (the energies scale as "
+            "powers of it up to L^-4), got %.3g; change the unit" % (lo, hi, L))
 
 
 def _parameters(kind, N, alpha, beta, K, m, end_turns, L, psi0, psiN):
@@ -136,6 +135,7 @@ def _parameters(kind, N, alpha, beta, K, m, end_turns, L, psi0, psiN):
     return p
 
 
+@public("design")
 def design(start, start_angle, end, end_angle, N, *, kind="classical", alpha=1.0,
            beta=None, K=None, m=None, end_turns=(0.0, 0.0)):
     """The polyline of N + 1 equal links from ``start`` to ``end`` minimising the kind's energy.
@@ -162,6 +162,7 @@ def design(start, start_angle, end, end_angle, N, *, kind="classical", alpha=1.0
     start, end = _point("start", start), _point("end", end)
     a0, a1 = _number("start_angle", start_angle), _number("end_angle", end_angle)
     frame, L = PaperFrame.between(start, end)
+    _check_span(L)
     psi0, psiN = float(frame.angle_to_paper(a0)), float(frame.angle_to_paper(a1))
     p = _parameters(kind, N, alpha, beta, K, m, end_turns, L, psi0, psiN)
     q, span = unit_problem(kind, p)

@@ -34,7 +34,9 @@ import math
 import numpy as np
 
 from ..errors import ElasticaError
-from ..inputs import MIN_POINTS, clean_points
+from ..guard import public
+from ..scaling import rescale_fit
+from ..inputs import MIN_POINTS, angle_pair, clean_points, flag, whole_in
 from ..results import FitResult
 from ..sampled_geometry import estimate_geometry
 from .chart import Chart, TurningEliminated, run
@@ -57,6 +59,8 @@ SCAN_KEEP = 6
 #: tolerance on the tangent constraints (radians) given to NLopt
 EQ_TOL = 1e-12
 MAX_EVAL = 600
+#: the most vertices a discrete fit takes (N, or the samples when N is not given)
+MAX_N = 2000
 #: SLSQP's stopping tolerances (relative change of ℒ, of the variables)
 FTOL_REL = 1e-13
 XTOL_REL = 1e-10
@@ -64,6 +68,8 @@ XTOL_REL = 1e-10
 EXACT = 1e-26
 
 
+@public("fit_discrete", rescale=rescale_fit, N=whole_in(MIN_POINTS, MAX_N, True, False),
+        fix_endpoints=flag, fix_tangents=flag, tangents=angle_pair)
 def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False, tangents=None):
     """Fit a :class:`DiscreteElastica` of N vertices to ``points``; returns a :class:`FitResult`.
 
@@ -73,8 +79,13 @@ def fit_discrete(points, N=None, *, fix_endpoints=False, fix_tangents=False, tan
     number of whole turns — as the continuous ``fit``).  ``constraint_residuals`` holds the
     asked end conditions' errors, as in the continuous fit: end point distances divided by
     the curve length, tangent angle errors in radians.
+
+    Bounds: N is at most ``MAX_N`` (2000); without N a sample of more than ``MAX_N``
+    points is resampled to ``MAX_N`` vertices (the cost grows with N, not the samples).
     """
     pts = clean_points(points)
+    if N is None and len(pts) > MAX_N:
+        N = MAX_N
     if N is not None and (isinstance(N, bool) or not isinstance(N, (int, np.integer))
                           or N < MIN_POINTS):
         raise ElasticaError("the number of vertices N must be an integer >= %d, got %r"

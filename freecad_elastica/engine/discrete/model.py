@@ -26,8 +26,8 @@ PARAM_NAMES = ("x0", "y0", "h", "phi", "z", "q", "k")
 def _finite(name, value):
     try:
         v = float(value)
-    except (TypeError, ValueError):
-        raise ElasticaError("discrete elastica parameter %s must be a number, got %r"
+    except (TypeError, ValueError, OverflowError):
+        raise ElasticaError("discrete elastica parameter %s must be a number, got %.60r"
                             % (name, value)) from None
     if not math.isfinite(v):
         raise ElasticaError("discrete elastica parameter %s must be finite, got %r" % (name, v))

@@ -59,7 +59,9 @@ import math
 import numpy as np
 
 from ..errors import ElasticaError
-from ..inputs import chord_arclength, clean_points, is_closed
+from ..guard import public
+from ..inputs import (chord_arclength, clean_points, flag, is_closed, one_of, optional_callable,
+                      optional_flag, optional_positive, positive, whole_in)
 from . import blade, refine, segmentation, transitions
 from .geometry import local_frame
 from .joint_fit import Ends
@@ -71,6 +73,8 @@ WORK_POINTS = 300
 #: (the margin ladder): a rung is tried only when the one before needed splits
 MARGINS = {"G0": (0.8, 0.5), "G1": (0.8, 0.5), "G2": (0.55, 0.3, 0.15)}
 CONTINUITIES = ("G0", "G1", "G2")
+#: the most pieces a chain may have (each costs joint-fit work that grows with the count)
+MAX_SEGMENTS = 200
 
 
 def _positive(name, value):
@@ -102,6 +106,11 @@ def _working_indices(s, closed, count):
     return np.unique(idx)
 
 
+@public("fit_piecewise", tolerance=positive, continuity=one_of(*CONTINUITIES),
+        model=one_of("continuous", "discrete"), max_segments=whole_in(1, MAX_SEGMENTS),
+        closed=optional_flag, hold_ends=flag, no_inflection=flag,
+        max_curvature=optional_positive, max_length=optional_positive,
+        compare_bisection=flag, single_fit=optional_callable)
 def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max_segments=50,
                   closed=None, hold_ends=True, no_inflection=False, max_curvature=None,
                   max_length=None, compare_bisection=True, single_fit=None):
@@ -119,7 +128,9 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     the splitting at middles goes on until the G2 joint fit of the pieces
     is within it (§5: "C² continuity if end-points are allowed to move").
     ``single_fit`` replaces the single-piece fitter (default
-    ``engine.continuous.fit.fit``).  Returns a :class:`PiecewiseResult`.
+    ``engine.continuous.fit.fit``).  ``max_segments`` is at most ``MAX_SEGMENTS``
+    (200); a ``max_length`` that would need more pieces than ``max_segments`` is
+    refused at once.  Returns a :class:`PiecewiseResult`.
     """
     if continuity not in CONTINUITIES:
         raise ElasticaError("continuity must be one of %s; got %r" % (", ".join(CONTINUITIES),

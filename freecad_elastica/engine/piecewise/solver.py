@@ -96,7 +96,7 @@ def minimize(fun, x0, *, eq=None, n_eq=0, ineq=None, n_ineq=0, lower=None, upper
         message = "SLSQP finished (nlopt code %d)" % code
     except nlopt.RoundoffLimited:
         x, converged, message = best["x"], True, "roundoff-limited: kept the best feasible point"
-    except (RuntimeError, ValueError) as exc:
+    except (RuntimeError, ValueError, nlopt.ForcedStop) as exc:  # ForcedStop: not a RuntimeError
         x, converged, message = best["x"], False, "SLSQP stopped (%s)" % exc
     try:
         f = float(fun(x)[0])
