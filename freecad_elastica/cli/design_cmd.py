@@ -12,12 +12,12 @@ message and residual_norm.  Exit code 0: converged; 1: no solution found
 (the JSON is still written, with converged = false); 2: bad input.
 """
 
-import json
 import math
 import sys
 
 from ..engine.design import KINDS, design
 from ..engine.errors import ElasticaError
+from .output import check_plot_path, strict_json
 
 
 def add_parser(subparsers):
@@ -86,15 +86,16 @@ def run(args):
     """Run the subcommand; returns the exit code."""
     conv = (lambda a: a) if args.radians else math.radians
     try:
+        check_plot_path(args.plot)
         result = design(args.start, conv(args.start_angle), args.end, conv(args.end_angle),
                         args.N, kind=args.kind, alpha=args.alpha, beta=args.beta, K=args.K,
                         m=args.m, end_turns=tuple(conv(t) for t in args.end_turns))
     except ElasticaError as exc:
-        print("design: %s" % exc, file=sys.stderr)
+        print("error: %s" % " ".join(str(exc).split()), file=sys.stderr)
         return 2
     out = result.to_dict()
     out["start"], out["end"] = list(args.start), list(args.end)
-    text = json.dumps(out, indent=1)
+    text = strict_json(out, indent=1)
     if args.json == "-":
         print(text)
     else:

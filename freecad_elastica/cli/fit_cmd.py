@@ -1,7 +1,6 @@
 """``python -m freecad_elastica fit FILE``: fit one elastica, a discrete one, or a piecewise chain."""
 
-import json
-
+from .output import check_plot_path, strict_json
 from .point_files import read_points
 
 
@@ -60,6 +59,7 @@ def _write(path, text):
 def run(args):
     from ..engine import fit
 
+    check_plot_path(args.plot)
     points = read_points(args.file)
     if args.piecewise is not None:
         return _run_piecewise(args, points)
@@ -71,7 +71,7 @@ def run(args):
         result = fit(points, fix_endpoints=args.fix_endpoints, fix_tangents=args.fix_tangents)
     print(_summary(result))
     if args.json:
-        _write(args.json, json.dumps(result.to_dict(), indent=1))
+        _write(args.json, strict_json(result.to_dict(), indent=1))
     if args.plot:
         from .plotting import plot_fit
         plot_fit(args.plot, points, result)
@@ -89,7 +89,7 @@ def _run_piecewise(args, points):
              result.message))
     print(result.table.to_csv())
     for path, text in ((args.table_csv, result.table.to_csv), (args.table_json, result.table.to_json),
-                       (args.json, lambda: json.dumps(result.to_dict(), indent=1))):
+                       (args.json, lambda: strict_json(result.to_dict(), indent=1))):
         if path:
             _write(path, text())
     if args.plot:

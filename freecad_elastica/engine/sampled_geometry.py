@@ -121,9 +121,17 @@ def _spd_inverse(A):
     """Inverses of a batch of small SPD matrices, via LAPACK's batched Cholesky.
 
     (numpy's batched LU inverse is slow for thousands of 6×6 systems; the
-    triangular solves are vectorized over the batch instead.)
+    triangular solves are vectorized over the batch instead.)  A window whose
+    samples nearly coincide in z (an outlier far away sets the window's scale,
+    or samples bunch at one end) has a singular moment matrix: then the whole
+    batch takes the symmetric pseudo-inverse, the least-norm local polynomial.
     """
-    L = np.linalg.cholesky(A)
+    try:
+        L = np.linalg.cholesky(A)
+    except np.linalg.LinAlgError:
+        return np.linalg.pinv(A, hermitian=True)
+    if not np.all(np.isfinite(L)):
+        return np.linalg.pinv(A, hermitian=True)
     n, p, _ = A.shape
     Linv = np.zeros_like(A)
     inv_diag = 1.0 / np.diagonal(L, axis1=1, axis2=2)          # (n, p)
