@@ -23,7 +23,7 @@ import numpy as np
 
 from .continuous.fit import fit
 from .errors import ElasticaError
-from .guard import public
+from .guard import call_as_public, public
 
 #: most curves sent in one task: a fit costs ~0.05–2 s, a task's round trip
 #: ~1 ms (process pool) to a few ms (Dask), so 4 curves keep the overhead
@@ -51,7 +51,7 @@ FIT_OPTIONS = _fit_option_names()
 def _fit_one(points, options):
     """``fit(points, **options)``, or the ElasticaError it raised."""
     try:
-        return fit(points, **options)
+        return call_as_public(fit, points, **options)
     except ElasticaError as exc:
         return exc
 
@@ -69,7 +69,7 @@ def _plain(curve):
     """
     try:
         return np.array(curve, dtype=np.float64), True
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return curve, False
 
 

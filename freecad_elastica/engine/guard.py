@@ -47,6 +47,17 @@ class entered:
         return False
 
 
+def call_as_public(fn, *args, **kwargs):
+    """Call the entry point ``fn`` with its full public checks even from inside the engine
+    (``fit_many`` passes each curve to ``fit`` as the user would)."""
+    depth = getattr(_state, "depth", 0)
+    _state.depth = 0
+    try:
+        return fn(*args, **kwargs)
+    finally:
+        _state.depth = depth
+
+
 def internal_error(entry, exc):
     """The ElasticaError reported for an unexpected exception ``exc`` in ``entry``."""
     for hook in list(INTERNAL_ERROR_HOOKS):

@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from .errors import ElasticaError
-from .inputs import MAX_COORDINATE, as_point_array
+from .inputs import clean_points
 
 #: chord lengths in [2^-LENGTH_BAND, 2^LENGTH_BAND] are fitted as they are
 LENGTH_BAND = 30
@@ -119,11 +119,9 @@ def _check_finite(what, values):
 def rescale_fit(fn, bound):
     """``guard.public`` hook of ``fit`` and ``fit_discrete``: the call in the unit frame."""
     args = bound.arguments
-    arr = as_point_array(args["points"])
-    frame = None
-    if len(arr) >= 2 and np.isfinite(arr).all() and np.abs(arr).max() <= MAX_COORDINATE:
-        frame = Frame.of(arr)
-    if frame is None:        # ordinary size, or input that the fit itself refuses
+    arr = clean_points(args["points"])       # refusals in the user's units
+    frame = Frame.of(arr)
+    if frame is None:                        # ordinary size and place: the fit as it is
         return fn(*bound.args, **bound.kwargs)
     args["points"] = frame.to_unit(arr)
     if _is_curve(args.get("start")):

@@ -236,7 +236,36 @@ def _result(best, red, G, centre, L, init, evaluations, fix_endpoints, fix_tange
 
 
 def polyline_distances(points, poly, chunk=256):
-    """Distance of each of ``points`` to its foot point on the polyline ``poly``."""
+    """Distance of each of ``points`` to its foot point on the polyline ``poly``.
+
+    Exact, in O(n log N) for large inputs: the nearest vertex at distance u
+    bounds the foot distance, so both ends of the nearest segment lie within
+    u + (longest link) of the point; when the 8 nearest vertices (a k-d tree)
+    reach beyond that radius, the segments at those vertices hold the answer.
+    Rows where they do not, and small inputs, take every segment.
+    """
+    points = np.asarray(points, dtype=float)
+    if len(points) * len(poly) <= 1_000_000 or len(poly) <= 8:
+        return _distances_to_segments(points, poly, chunk)
+    from scipy.spatial import cKDTree
+    links = np.hypot(*np.diff(poly, axis=0).T)
+    dist, idx = cKDTree(poly).query(points, k=8)
+    complete = dist[:, -1] > dist[:, 0] + links.max()
+    n_seg = len(poly) - 1
+    seg = np.clip(np.concatenate([idx - 1, idx], axis=1), 0, n_seg - 1)      # (n, 16)
+    a, d = poly[seg], poly[seg + 1] - poly[seg]                              # (n, 16, 2)
+    rel = points[:, None, :] - a
+    dd = np.maximum(np.einsum("nij,nij->ni", d, d), 1e-300)
+    t = np.clip(np.einsum("nij,nij->ni", rel, d) / dd, 0.0, 1.0)
+    gap = rel - t[:, :, None] * d
+    out = np.sqrt(np.min(np.einsum("nij,nij->ni", gap, gap), axis=1))
+    if not complete.all():
+        out[~complete] = _distances_to_segments(points[~complete], poly, chunk)
+    return out
+
+
+def _distances_to_segments(points, poly, chunk=256):
+    """:func:`polyline_distances` against every segment (O(n·N))."""
     a, d = poly[:-1], np.diff(poly, axis=0)
     dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
     out = np.empty(len(points))

@@ -170,6 +170,12 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
 
     s_full = chord_arclength(arr)
     L = float(s_full[-1])
+    if limits.max_length is not None and L / limits.max_length > max_segments:
+        # each piece is at most max_length long: fewer than L / max_length pieces cannot do
+        raise ElasticaError(
+            "max_length %g needs at least %d pieces on this curve of length %.6g, more than "
+            "max_segments = %d" % (limits.max_length, math.ceil(L / limits.max_length), L,
+                                   max_segments))
     centre = arr[:-1].mean(axis=0) if closed else arr.mean(axis=0)
     P = (arr - centre) / L
     s = s_full / L

@@ -108,6 +108,26 @@ def join_residuals(pieces, closed):
     return out
 
 
+def _nearest_to_ends(piece, pts):
+    """A mask of the samples nearest to the two ends of a piece that owns none.
+
+    A piece can bridge a gap between samples (an outlier far from the curve)
+    and be nearest to none of them; it is reported with the samples at its
+    ends, so that its distances and R4 describe it instead of reading 0.
+    """
+    ends = np.asarray(piece.points(np.array([0.0, 1.0])))
+    mask = np.zeros(len(pts), dtype=bool)
+    for end in ends:
+        mask[int(np.argmin(np.hypot(*(pts - end).T)))] = True
+    return mask
+
+
+def _distance_to_piece(piece, pts, samples=512):
+    """Distances of ``pts`` to a dense polyline of ``piece`` (a piece's own foot points)."""
+    from ..discrete.fit import polyline_distances
+    return polyline_distances(pts, np.asarray(piece.points(np.linspace(0.0, 1.0, samples))))
+
+
 def assemble(outcome, cands, pts, owner, dist, dev, *, closed, continuity, limits, tolerance,
              centre, scale, greedy_count, bisection_count, fits, hold_ends):
     """Build the result in input units from the normalized joint-fit ``outcome``."""
@@ -116,7 +136,11 @@ def assemble(outcome, cands, pts, owner, dist, dev, *, closed, continuity, limit
     segments, rows, checks_all, failed = [], [], [], []
     for i, piece in enumerate(pieces):
         mine = owner == i
-        d = dist[mine] * scale
+        if not mine.any():
+            mine = _nearest_to_ends(outcome.pieces[i], pts)
+            d = _distance_to_piece(outcome.pieces[i], pts[mine]) * scale
+        else:
+            d = dist[mine] * scale
         length = float(piece.length)
         # F of §4 with the samples' spacing as weights: ½ Σ w d², R4 = sqrt(2F/L³)
         w = length / max(int(np.sum(mine)), 1)
