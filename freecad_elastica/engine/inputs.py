@@ -247,21 +247,30 @@ def as_point_array(points):
         raise ElasticaError("too many points: %d; at most %d are accepted (thin the sample)"
                             % (len(points), MAX_POINTS))
     try:
-        arr = np.asarray(points, dtype=float)
-    except (TypeError, ValueError, OverflowError):
+        raw = np.asarray(points)
+    except (TypeError, ValueError, OverflowError):     # ragged rows, say
         raise ElasticaError(_bad_row(points) or "points must be a sequence of (x, y) number "
                             "pairs, got %s" % show(points)) from None
+    if raw.dtype.kind not in "iuf":
+        # strings, bytes, None, booleans, huge integers (object arrays): numpy would turn
+        # "1" and b"1" into numbers and None into NaN, so the rows are looked at one by one
+        message = _bad_row(points) if raw.ndim >= 1 else None
+        if message:
+            raise ElasticaError(message)
+        if raw.dtype.kind in "bcSUV":
+            raise ElasticaError("points must be real numbers, got an array of dtype %s"
+                                % raw.dtype)
+    try:
+        arr = raw.astype(float)
+    except (TypeError, ValueError, OverflowError):
+        raise ElasticaError("points must be a sequence of (x, y) number pairs, got %s"
+                            % show(points)) from None
     if arr.ndim != 2 or arr.shape[1] != 2:
-        message = None if isinstance(points, np.ndarray) else _bad_row(points)
-        raise ElasticaError(message or "points must have shape (n, 2), one (x, y) pair a row; "
-                            "got shape %s" % (arr.shape,))
+        raise ElasticaError("points must have shape (n, 2), one (x, y) pair a row; got shape %s"
+                            % (arr.shape,))
     if len(arr) > MAX_POINTS:
         raise ElasticaError("too many points: %d; at most %d are accepted (thin the sample)"
                             % (len(arr), MAX_POINTS))
-    if not isinstance(points, np.ndarray) and np.isnan(arr).any():
-        message = _bad_row(points)   # None entries become NaN in np.asarray
-        if message:
-            raise ElasticaError(message)
     return arr
 
 

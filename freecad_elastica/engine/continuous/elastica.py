@@ -108,6 +108,8 @@ def basic_theta(ev, k):
 
 
 def _finite(name, value):
+    if isinstance(value, (bytes, bytearray)):      # float(b"1") would read it
+        raise ElasticaError("%s must be a finite number, got %s" % (name, show(value)))
     try:
         value = float(value)
     except (TypeError, ValueError, OverflowError):
