@@ -121,8 +121,8 @@ def test_bad_piecewise_options_always_give_an_elastica_error(case):
     assert name in str(info.value)
 
 
-ELASTICA_BAD = {0: NOT_A_NUMBER + NOT_FINITE + [-1, -1e-300, 1e7], 1: NOT_A_NUMBER + NOT_FINITE
-                + [1e9], 2: NOT_A_NUMBER + NOT_FINITE + [0, 0.0, 1e9],
+ELASTICA_BAD = {0: NOT_A_NUMBER + NOT_FINITE + [-1, -1e-300, 1e101], 1: NOT_A_NUMBER +
+                NOT_FINITE + [1e101], 2: NOT_A_NUMBER + NOT_FINITE + [0, 0.0, 1e101],
                 3: NOT_A_NUMBER + NOT_FINITE + NOT_POSITIVE + [1e305],
                 4: NOT_A_NUMBER + NOT_FINITE, 5: NOT_A_NUMBER + NOT_FINITE + [1e308],
                 6: NOT_A_NUMBER + NOT_FINITE}

@@ -169,7 +169,9 @@ def test_design_far_from_unit_size():
     ((1e300, 0, 1, 1, 0), ("k must be at most",)),
     ((1e155, 0, 1, 1, 0), ("k must be at most",)),
     ((0.8, 0.1, 2, 1e308, 0.2), ("length", "overflows")),
-    ((0.5, 0.0, 1e12, 1.0, 0.0), ("s0 and s0 + ell",)),
+    ((0.5, 0.0, 1e16, 1.0, 0.0), ("s0 and s0 + ell",)),
+    ((1e100, 0.0, 1e3, 1e200, 0.0), ("cannot be evaluated",)),
+    ((0.5, 0.0, 1.0, 1e-300, 0.0), ("cannot be evaluated",)),
     ((0.5, 0.0, 1.0, 1e300, 0.0, 1e300, 0.0), ("overflow",)),
 ])
 def test_elastica_refuses_what_it_cannot_evaluate(params, words):
@@ -180,8 +182,8 @@ def test_every_accepted_elastica_is_finite():
     rng = np.random.default_rng(12)
     t = np.linspace(0.0, 1.0, 33)
     for _ in range(200):
-        k = float(10 ** rng.uniform(-3, 6))
-        s0, ell = (float(v) for v in rng.uniform(-1, 1, 2) * 10 ** rng.uniform(0, 8, 2))
+        k = float(10 ** rng.uniform(-3, 160))
+        s0, ell = (float(v) for v in rng.uniform(-1, 1, 2) * 10 ** rng.uniform(0, 17, 2))
         S = float(10 ** rng.uniform(-100, 100))
         try:
             el = Elastica(k, s0, ell or 1.0, S, 0.3)

@@ -42,11 +42,12 @@ __all__ = ["basic_zeta", "basic_zeta_partials", "basic_theta", "Elastica", "PARA
 
 #: order of the seven control parameters
 PARAM_NAMES = ("k", "s0", "ell", "S", "phi", "x0", "y0")
-#: the largest k a user may construct (fits stay below 30; the evaluation multiplies by k)
-K_LIMIT = 1e6
-#: the largest |s| (times k when k > 1) at the ends: beyond, the period reduction of the
-#: Jacobi functions loses the phase (rounding of s grows as |s|·2⁻⁵³)
-S_LIMIT = 1e8
+#: the largest k a user may construct (fits stay below 30; at k ~ 1e155 the evaluation,
+#: which multiplies by k more than once, overflows)
+K_LIMIT = 1e100
+#: the largest |s| at the ends (the fits' own trial curves reach 1e10; from 1e19 on the
+#: period count of the Jacobi functions for k < 1 overflows)
+S_LIMIT = 1e15
 #: the most samples ``points(n)`` makes
 MAX_SAMPLES = 10_000_000
 
@@ -167,15 +168,24 @@ class Elastica:
         k = self.k
         if math.isfinite(k) and k > K_LIMIT:
             raise ElasticaError("k must be at most %g, got %r" % (K_LIMIT, k))
-        reach = max(abs(self.s0), abs(self.s0 + self.ell)) * (max(1.0, k) if math.isfinite(k)
-                                                               else 1.0)
-        if not reach <= S_LIMIT:
-            raise ElasticaError(
-                "s0 and s0 + ell must lie within %g (divided by k when k > 1) of 0, got s0 = %r, "
-                "ell = %r" % (S_LIMIT, self.s0, self.ell))
+        if not max(abs(self.s0), abs(self.s0 + self.ell)) <= S_LIMIT:
+            raise ElasticaError("s0 and s0 + ell must lie within %g of 0, got s0 = %r, ell = %r"
+                                % (S_LIMIT, self.s0, self.ell))
         if not math.isfinite(self.length):
             raise ElasticaError("the length |ell|·S overflows: ell = %r, S = %r"
                                 % (self.ell, self.S))
+        # bounds of |ζ| <= 2·max(1, k)²·|s| + 4k, |ζ'| <= 2·max(1, k)² + 2k + 1 (dn² lies in
+        # [1 - k², 1]), κ = 2k cn / S, κ' = -2k sn dn / S² and θ ~ 2ks: all must stay finite
+        kk = 1.0 if not math.isfinite(k) else max(1.0, k)
+        kb = 0.0 if not math.isfinite(k) else k
+        s_max = max(abs(self.s0), abs(self.s0 + self.ell))
+        sizes = (self.S * (2.0 * kk * kk * s_max + 4.0 * kb + 1.0) + max(abs(self.x0), abs(self.y0)),
+                 self.length * (2.0 * kk * kk + 2.0 * kb + 1.0), 2.0 * kb / self.S, kk * s_max,
+                 2.0 * kb * kk / self.S / self.S)
+        if not max(sizes) <= 1e300:
+            raise ElasticaError("these parameters give a curve that cannot be evaluated in "
+                                "floating point (its coordinates, speed or curvature overflow): %s"
+                                % self._text())
         with np.errstate(all="ignore"):
             probe = self.points(np.linspace(0.0, 1.0, 5))
         if not (np.all(np.isfinite(probe)) and np.abs(probe).max() <= 1e300):
