@@ -239,11 +239,18 @@ def as_point_array(points):
         if points.dtype.kind not in "iuf" and points.dtype != object:
             raise ElasticaError("points must be real numbers, got an array of dtype %s"
                                 % points.dtype)
-    empty = points.size == 0 if isinstance(points, np.ndarray) else (
-        hasattr(points, "__len__") and len(points) == 0)
+    if isinstance(points, np.ndarray):
+        count = points.shape[0] if points.ndim else None
+        empty = points.size == 0
+    else:
+        try:
+            count = len(points)
+        except TypeError:           # a number, a generator: refused below
+            count = None
+        empty = count == 0
     if empty:
         raise ElasticaError("no points were given (an empty sequence)")
-    if hasattr(points, "__len__") and len(points) > MAX_POINTS:
+    if count is not None and count > MAX_POINTS:
         raise ElasticaError("too many points: %d; at most %d are accepted (thin the sample)"
                             % (len(points), MAX_POINTS))
     try:
@@ -268,9 +275,6 @@ def as_point_array(points):
     if arr.ndim != 2 or arr.shape[1] != 2:
         raise ElasticaError("points must have shape (n, 2), one (x, y) pair a row; got shape %s"
                             % (arr.shape,))
-    if len(arr) > MAX_POINTS:
-        raise ElasticaError("too many points: %d; at most %d are accepted (thin the sample)"
-                            % (len(arr), MAX_POINTS))
     return arr
 
 

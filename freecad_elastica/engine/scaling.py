@@ -86,8 +86,8 @@ class Frame:
             result, elastica=self.curve_out(result.elastica),
             start=self.curve_out(result.start) if _is_curve(result.start) else result.start,
             points=self.centre + s * np.asarray(result.points),
-            objective=result.objective * s ** 3, max_distance=result.max_distance * s,
-            rms_distance=result.rms_distance * s, gradient_norm=result.gradient_norm * s ** 3,
+            objective=result.objective * s * s * s, max_distance=result.max_distance * s,
+            rms_distance=result.rms_distance * s, gradient_norm=result.gradient_norm * s * s * s,
             length=result.length * s)
         _check_finite("the fit's result", {
             "objective": out.objective, "max_distance": out.max_distance,
@@ -127,3 +127,30 @@ def rescale_fit(fn, bound):
     if _is_curve(args.get("start")):
         args["start"] = frame.curve_in(args["start"])
     return frame.result_out(fn(*bound.args, **bound.kwargs))
+
+
+def rescale_guess(fn, bound):
+    """``guard.public`` hook of ``initial_guess``: the initializer in the unit frame, its
+    §3 quantities mapped back (κ ≈ λ₂x − λ₁y + α and P(u) = ½λu² + αu + β in user units)."""
+    arr = clean_points(bound.arguments["points"])
+    frame = Frame.of(arr)
+    if frame is None:
+        return fn(*bound.args, **bound.kwargs)
+    bound.arguments["points"] = frame.to_unit(arr)
+    guess = fn(*bound.args, **bound.kwargs)
+    s, (cx, cy) = frame.scale, frame.centre
+    lam = math.hypot(guess.lambda1, guess.lambda2)
+    d = (guess.lambda2 * cx - guess.lambda1 * cy) / lam if lam > 0 else 0.0   # u offset
+    geometry = guess.geometry
+    if geometry is not None:
+        geometry = geometry.transformed(-frame.centre / s, 1.0 / s)
+    out = dataclasses.replace(
+        guess, elastica=frame.curve_out(guess.elastica),
+        candidates=[frame.curve_out(c) for c in guess.candidates],
+        lambda1=guess.lambda1 / (s * s), lambda2=guess.lambda2 / (s * s),
+        alpha=guess.alpha / s - lam * d / (s * s),
+        beta=guess.beta + 0.5 * lam * d * d / (s * s) - guess.alpha * d / s,
+        u_min=guess.u_min * s + d, u_max=guess.u_max * s + d, S=guess.S * s, geometry=geometry)
+    _check_finite("the initial guess", {n: getattr(out, n) for n in (
+        "lambda1", "lambda2", "alpha", "beta", "u_min", "u_max", "S")})
+    return out

@@ -268,3 +268,30 @@ def test_an_unexpected_exception_becomes_an_internal_error(monkeypatch, internal
     assert isinstance(info.value.__cause__, ZeroDivisionError)
     assert internal_errors and "ZeroDivisionError" in internal_errors[0]
     internal_errors.clear()     # provoked on purpose: not a failure of this test
+
+
+@pytest.mark.parametrize("scale, offset", [(1e-100, 0.0), (1e100, 0.0), (1.0, 1e9)])
+def test_initial_guess_quantities_map_back_to_the_input_units(scale, offset):
+    """κ ≈ λ₂x − λ₁y + α (3.1) and u = (λ₂x − λ₁y)/λ in [u_min, u_max], in the input's units."""
+    pts = bezier_points("S-asymmetric", 80)
+    ref = initial_guess(pts)
+    got = initial_guess(pts * scale + offset)
+    x, y = (pts * scale + offset).T
+    lam_ref = math.hypot(ref.lambda1, ref.lambda2)
+    # the affine curvature model, evaluated at the moved points, is the reference's / scale
+    kappa_ref = ref.lambda2 * pts[:, 0] - ref.lambda1 * pts[:, 1] + ref.alpha
+    kappa = got.lambda2 * x - got.lambda1 * y + got.alpha
+    assert np.allclose(kappa * scale, kappa_ref, rtol=1e-6, atol=1e-6 * np.abs(kappa_ref).max())
+    u_ref = (ref.lambda2 * pts[:, 0] - ref.lambda1 * pts[:, 1]) / lam_ref
+    u = (got.lambda2 * x - got.lambda1 * y) / math.hypot(got.lambda1, got.lambda2)
+    span = ref.u_max - ref.u_min
+    assert (got.u_min - u.min()) / scale == pytest.approx(ref.u_min - u_ref.min(), abs=1e-6 * span)
+    assert got.S == pytest.approx(ref.S * scale, rel=1e-6)
+    assert got.k == pytest.approx(ref.k, rel=1e-6)
+    if offset:
+        return      # P below cancels u² ~ 1e18 against β in the test's own arithmetic
+    # P(u) = ½λu² + αu + β is dimensionless: the same at corresponding points
+    P_ref = 0.5 * lam_ref * u_ref ** 2 + ref.alpha * u_ref + ref.beta
+    lam = math.hypot(got.lambda1, got.lambda2)
+    P = 0.5 * lam * u ** 2 + got.alpha * u + got.beta
+    assert np.allclose(P, P_ref, atol=1e-6)

@@ -107,7 +107,9 @@ def arc_with_tangents(pts, weights, tau0, start_angle, turning, rounds=6):
         Xc = X - np.dot(weights, X) / W
         S = float(np.real(np.dot(weights, Zc.conjugate() * Xc)) / np.dot(weights, np.abs(Zc) ** 2))
         if not S > 0:
-            return arc
+            # no arc with these tangents faces the sample: the chord stands in (callers drop
+            # a candidate that misses the asked tangents; they never expected None here)
+            return arc if arc is not None else Elastica.line(pts[0], pts[-1])
         b = np.dot(weights, X - S * Z) / W
         arc = CircularArc(math.inf, 0.0, turning, S, phi, b.real, b.imag)
         tau = foot_parameters(arc, pts, tau, iterations=20)

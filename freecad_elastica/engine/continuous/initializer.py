@@ -66,6 +66,7 @@ from ..errors import ElasticaError
 from .initializer_phase import (counting_amplitudes_all, s_from_amplitude, tangent_amplitudes,
                                 tangent_phase)
 from ..guard import public
+from ..scaling import rescale_guess
 from ..inputs import clean_points
 from ..objective import Sample, objective, r4
 from ..sampled_geometry import estimate_geometry
@@ -288,7 +289,7 @@ def _outside_fraction(u, u_min, u_max, weights):
     return float(np.dot(weights, out) / np.sum(weights))
 
 
-@public("initial_guess")
+@public("initial_guess", rescale=rescale_guess)
 def initial_guess(points):
     """Brander et al.'s affine initializer (§3–4) on an ordered (n, 2) sample.
 

@@ -121,7 +121,9 @@ def _resample(pts, N):
             break
     else:
         raise ElasticaError("could not place %d equal chords on the curve" % N)
-    h = hi if gap(hi) == 0.0 else brentq(gap, lo, hi, xtol=1e-300, rtol=4 * np.finfo(float).eps,
+    # gap(hi) >= 0 in exact arithmetic; a straight sample may give -1e-16 by rounding, and then
+    # hi is the root to rounding
+    h = hi if gap(hi) <= 0.0 else brentq(gap, lo, hi, xtol=1e-300, rtol=4 * np.finfo(float).eps,
                                         maxiter=200)
     got, _ = _march(pts, s, h, steps)
     got = got[:N].copy()
