@@ -51,10 +51,8 @@ def test_huge_arguments_are_refused_by_name(call, words):
 
 
 # ------------------------------------------------------------------ fit's own arguments
-@pytest.mark.parametrize("value", ["abc", 10 ** 20, -1, 0, 1.5, float("nan"), None and 1])
+@pytest.mark.parametrize("value", ["abc", 10 ** 20, -1, 0, 1.5, float("nan")])
 def test_max_iter_is_checked(value):
-    if value is None:
-        return
     refused(lambda: fit(P, max_iter=value), "max_iter", "from 1 to", repr(value)[:10])
 
 
