@@ -142,7 +142,10 @@ class Elastica:
     """γ(t) = S·R_φ·ζ_k(s0 + ℓt) + (x0, y0) for t in [0, 1] (§2.2).
 
     ``Elastica(k, s0, ell, S, phi, x0, y0)``; keywords are accepted.  k >= 0,
-    S > 0, ell != 0, everything finite, else :class:`ElasticaError`.
+    S > 0, ell != 0, everything finite, else :class:`ElasticaError`.  Built
+    outside the engine (by a user) it must also be evaluable: k <= ``K_LIMIT``,
+    |s0|, |s0 + ell| <= ``S_LIMIT``, and its points, speed and curvature
+    bounded by 1e300; its methods then refuse t that is not finite numbers.
     """
 
     kind_name = "elastica"
@@ -179,7 +182,8 @@ class Elastica:
         kk = 1.0 if not math.isfinite(k) else max(1.0, k)
         kb = 0.0 if not math.isfinite(k) else k
         s_max = max(abs(self.s0), abs(self.s0 + self.ell))
-        sizes = (self.S * (2.0 * kk * kk * s_max + 4.0 * kb + 1.0) + max(abs(self.x0), abs(self.y0)),
+        offset = max(abs(self.x0), abs(self.y0))
+        sizes = (self.S * (2.0 * kk * kk * s_max + 4.0 * kb + 1.0) + offset,
                  self.length * (2.0 * kk * kk + 2.0 * kb + 1.0), 2.0 * kb / self.S, kk * s_max,
                  2.0 * kb * kk / self.S / self.S)
         if not max(sizes) <= 1e300:
