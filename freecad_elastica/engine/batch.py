@@ -10,10 +10,12 @@ a list sorted by size or difficulty still gives chunks of similar cost), one
 ``executor.submit`` of the module-level :func:`_fit_chunk` per chunk, and the
 results are put back by index, so the returned list is in input order.  A
 curve that ``fit`` rejects (:class:`~.errors.ElasticaError`) leaves that
-exception instance in its slot and the other curves are still fitted; any
-other exception is a bug: the chunks not yet started are cancelled and the
-entry point's guard reports it as an "internal error" ElasticaError with the
-bug chained as its cause (:mod:`.guard`).
+exception instance in its slot and the other curves are still fitted.  Each
+curve goes through ``fit``'s full public checks and guard, so a bug inside
+``fit`` leaves its "internal error" ElasticaError in that slot too; any other
+exception (in the batching itself) cancels the chunks not yet started and is
+reported by ``fit_many``'s guard as an internal error with the cause chained
+(:mod:`.guard`).
 """
 
 import inspect
