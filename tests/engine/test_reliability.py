@@ -293,3 +293,11 @@ def test_initial_guess_quantities_map_back_to_the_input_units(scale, offset):
     lam = math.hypot(got.lambda1, got.lambda2)
     P = 0.5 * lam * u ** 2 + got.alpha * u + got.beta
     assert np.allclose(P, P_ref, atol=1e-6)
+
+
+def test_fit_many_checks_the_options_of_every_fit():
+    out = fit_many([P, P * 1e100], fix_tangents=True, tangents=(float("nan"), 0.0))
+    assert all(isinstance(r, ElasticaError) and "tangents must be two finite angles" in str(r)
+               for r in out)
+    far = fit_many([TRUTH.points(T_SAMPLES) * 1e100])[0]     # the unit frame applies too
+    assert far.length == pytest.approx(TRUTH.length * 1e100, rel=1e-6)
