@@ -52,11 +52,14 @@ def test_a_piece_owning_no_sample_is_reported_with_the_samples_at_its_ends():
     ({"closed": "yes"}, ("closed", "True or False")),
     ({"single_fit": 3}, ("single_fit", "function")),
     ({"max_curvature": float("inf")}, ("max_curvature", "positive finite")),
+    ({"tolerance": 1e-12}, ("tolerance 1e-12", "at least")),
 ])
 def test_impossible_or_bad_options_are_refused_at_once(kwargs, words):
     t = np.linspace(0.0, 1.0, 50)
     pts = np.column_stack([t, 0.2 * np.sin(3 * t)])
+    kwargs = dict(kwargs)
+    tol = kwargs.pop("tolerance", 0.01)
     with pytest.raises(ElasticaError) as info:
-        fit_piecewise(pts, 0.01, **kwargs)
+        fit_piecewise(pts, tol, **kwargs)
     for word in words:
         assert word in str(info.value)

@@ -75,6 +75,9 @@ MARGINS = {"G0": (0.8, 0.5), "G1": (0.8, 0.5), "G2": (0.55, 0.3, 0.15)}
 CONTINUITIES = ("G0", "G1", "G2")
 #: the most pieces a chain may have (each costs joint-fit work that grows with the count)
 MAX_SEGMENTS = 200
+#: the smallest tolerance, relative to the curve's length: the single and joint fits end at
+#: ~1e-12 relative, and a tolerance near that only splits until max_segments
+MIN_RELATIVE_TOLERANCE = 1e-9
 
 
 def _positive(name, value):
@@ -129,8 +132,9 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     is within it (§5: "C² continuity if end-points are allowed to move").
     ``single_fit`` replaces the single-piece fitter (default
     ``engine.continuous.fit.fit``).  ``max_segments`` is at most ``MAX_SEGMENTS``
-    (200); a ``max_length`` that would need more pieces than ``max_segments`` is
-    refused at once.  Returns a :class:`PiecewiseResult`.
+    (200); a ``max_length`` that would need more pieces than ``max_segments``, and
+    a tolerance below ``MIN_RELATIVE_TOLERANCE`` (1e-9) of the length, are refused
+    at once.  Returns a :class:`PiecewiseResult`.
     """
     if continuity not in CONTINUITIES:
         raise ElasticaError("continuity must be one of %s; got %r" % (", ".join(CONTINUITIES),
@@ -170,6 +174,11 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
 
     s_full = chord_arclength(arr)
     L = float(s_full[-1])
+    if tol < MIN_RELATIVE_TOLERANCE * L:
+        raise ElasticaError(
+            "tolerance %g is below what the fits can resolve on a curve of length %.6g: at "
+            "least %.3g (%g of the length) is needed" % (tol, L, MIN_RELATIVE_TOLERANCE * L,
+                                                        MIN_RELATIVE_TOLERANCE))
     if limits.max_length is not None and L / limits.max_length > max_segments:
         # each piece is at most max_length long: fewer than L / max_length pieces cannot do
         raise ElasticaError(
