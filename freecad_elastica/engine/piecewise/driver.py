@@ -122,7 +122,10 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     ``continuity``: "G0" shared points, "G1" shared points and tangents,
     "G2" curvature continuous too.  ``closed``: None detects it.
     ``hold_ends``: the first and last point and (G1, G2) tangent of an open
-    input are held; G0 holds the points only.  Blade limits (each optional, reported per piece):
+    input are held; G0 holds the points only.  Bounds: ``max_segments`` at most
+    ``MAX_SEGMENTS`` (200); a ``max_length`` needing more pieces than ``max_segments``,
+    and a tolerance below ``MIN_RELATIVE_TOLERANCE`` (1e-9) of the length, are refused
+    at once.  Blade limits (each optional, reported per piece):
     ``no_inflection``, ``max_curvature`` (1 / minimum bend radius),
     ``max_length``.  ``compare_bisection`` reports the piece count of §5's
     plain bisection as ``bisection_segments``: split at arc-length middles
@@ -131,10 +134,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     the splitting at middles goes on until the G2 joint fit of the pieces
     is within it (§5: "C² continuity if end-points are allowed to move").
     ``single_fit`` replaces the single-piece fitter (default
-    ``engine.continuous.fit.fit``).  ``max_segments`` is at most ``MAX_SEGMENTS``
-    (200); a ``max_length`` that would need more pieces than ``max_segments``, and
-    a tolerance below ``MIN_RELATIVE_TOLERANCE`` (1e-9) of the length, are refused
-    at once.  Returns a :class:`PiecewiseResult`.
+    ``engine.continuous.fit.fit``).  Returns a :class:`PiecewiseResult`.
     """
     if continuity not in CONTINUITIES:
         raise ElasticaError("continuity must be one of %s; got %r" % (", ".join(CONTINUITIES),
