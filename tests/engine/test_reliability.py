@@ -301,3 +301,15 @@ def test_fit_many_checks_the_options_of_every_fit():
                for r in out)
     far = fit_many([TRUTH.points(T_SAMPLES) * 1e100])[0]     # the unit frame applies too
     assert far.length == pytest.approx(TRUTH.length * 1e100, rel=1e-6)
+
+
+def test_a_line_whose_rounding_makes_it_slightly_curved():
+    """A short line far from the origin (length 7.5e-5 at 1000): its samples' rounding (1e-13)
+    bends it by 1e-9 of its length, λ > 0 but no elliptic branch — the initializer used to
+    unpack a missing branch (fuzz case)."""
+    pts = Elastica.line((0.0, 0.0), (6.33555758, -4.07293683)).points(400) * 1e-5 + 1000.0
+    guess = initial_guess(pts)
+    assert np.all(np.isfinite([guess.u_min, guess.u_max, guess.alpha, guess.beta, guess.S]))
+    L = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+    res = fit(pts)
+    assert res.max_distance <= 1e-6 * L and res.length == pytest.approx(L, rel=1e-6)

@@ -416,8 +416,11 @@ def _assemble(scored, sample0, aff, geo, centre, scale, R3, primary):
     d = (aff.lambda2 * centre[0] - aff.lambda1 * centre[1]) / lam_n      # u offset
     alpha = aff.alpha / scale - lam_n * d / scale ** 2
     beta = aff.beta - lam_n * d * d / (2.0 * scale ** 2) - alpha * d
-    kp, reverse = primary
-    lo, hi = aff.interval(kp, positive=not reverse)
+    if primary is None:     # λ > 0 but no elliptic branch was built: the observed u range
+        lo, hi = float(np.min(aff.u)), float(np.max(aff.u))
+    else:
+        kp, reverse = primary
+        lo, hi = aff.interval(kp, positive=not reverse)
     return InitialGuess(
         elastica=best, residuals=residuals, candidates=cands, candidate_R4=r4s,
         candidate_labels=labels, lambda1=aff.lambda1 / scale ** 2,
