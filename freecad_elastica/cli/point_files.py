@@ -97,7 +97,8 @@ def _csv_points(path, text):
         if _DECIMAL_COMMA.match(line):
             raise ElasticaError("%s line %d: %r looks like decimal commas; write x,y with a "
                                 "decimal point (1.5,2.25)" % (path, number, line[:40]))
-        cells = [c.strip() for c in line.split(",") if c.strip()]
+        # quoted cells ("1.5","2") as spreadsheets write them
+        cells = [c.strip().strip('"').strip() for c in line.split(",") if c.strip()]
         if len(cells) < 2:
             raise ElasticaError("%s line %d: expected x,y, got %r" % (path, number, line[:40]))
         x, y = (_number(path, number, c) for c in cells[:2])

@@ -108,3 +108,10 @@ def test_json_of_an_exact_arc_is_strict_and_reads_back(tmp_path):
     assert isinstance(back, CircularArc)
     t = np.linspace(0.0, 1.0, 100)
     assert np.abs(back.points(t) - arc.points(t)).max() <= 1e-9
+
+
+def test_quoted_csv_cells_are_read(tmp_path, capsys):
+    src = tmp_path / "quoted.csv"
+    src.write_text('"x","y"\n' + "\n".join('"%r","%r"' % tuple(p) for p in P) + "\n")
+    assert main(["fit", str(src), "--json", str(tmp_path / "q.json")]) == 0
+    assert len(json.loads((tmp_path / "q.json").read_text())["points"]) == len(P)
