@@ -10,9 +10,12 @@ a list sorted by size or difficulty still gives chunks of similar cost), one
 ``executor.submit`` of the module-level :func:`_fit_chunk` per chunk, and the
 results are put back by index, so the returned list is in input order.  A
 curve that ``fit`` rejects (:class:`~.errors.ElasticaError`) leaves that
-exception instance in its slot and the other curves are still fitted; any
-other exception is a bug and propagates (the chunks not yet started are
-cancelled first).
+exception instance in its slot and the other curves are still fitted.  Each
+curve goes through ``fit``'s full public checks and guard, so a bug inside
+``fit`` leaves its "internal error" ElasticaError in that slot too; any other
+exception (in the batching itself) cancels the chunks not yet started and is
+reported by ``fit_many``'s guard as an internal error with the cause chained
+(:mod:`.guard`).
 """
 
 import inspect
@@ -22,6 +25,7 @@ import numpy as np
 
 from .continuous.fit import fit
 from .errors import ElasticaError
+from .guard import call_as_public, public
 
 #: most curves sent in one task: a fit costs ~0.05–2 s, a task's round trip
 #: ~1 ms (process pool) to a few ms (Dask), so 4 curves keep the overhead
@@ -49,7 +53,7 @@ FIT_OPTIONS = _fit_option_names()
 def _fit_one(points, options):
     """``fit(points, **options)``, or the ElasticaError it raised."""
     try:
-        return fit(points, **options)
+        return call_as_public(fit, points, **options)
     except ElasticaError as exc:
         return exc
 
@@ -67,7 +71,7 @@ def _plain(curve):
     """
     try:
         return np.array(curve, dtype=np.float64), True
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return curve, False
 
 
@@ -94,6 +98,7 @@ def _check_options(fit_options):
                ", ".join(FIT_OPTIONS)))
 
 
+@public("fit_many")
 def fit_many(curves, *, executor=None, **fit_options):
     """Fit one elastica to each curve of ``curves``; a list in input order.
 

@@ -59,7 +59,9 @@ import math
 import numpy as np
 
 from ..errors import ElasticaError
-from ..inputs import chord_arclength, clean_points, is_closed
+from ..guard import public
+from ..inputs import (chord_arclength, clean_points, flag, is_closed, one_of, optional_callable,
+                      optional_flag, optional_positive, positive, whole_in)
 from . import blade, refine, segmentation, transitions
 from .geometry import local_frame
 from .joint_fit import Ends
@@ -72,6 +74,11 @@ WORK_POINTS = 300
 #: (the margin ladder): a rung is tried only when the one before needed splits
 MARGINS = {"G0": (0.8, 0.5), "G1": (0.8, 0.5), "G2": (0.55, 0.3, 0.15)}
 CONTINUITIES = ("G0", "G1", "G2")
+#: the most pieces a chain may have (each costs joint-fit work that grows with the count)
+MAX_SEGMENTS = 200
+#: the smallest tolerance, relative to the curve's length: the single and joint fits end at
+#: ~1e-12 relative, and a tolerance near that only splits until max_segments
+MIN_RELATIVE_TOLERANCE = 1e-9
 
 
 def _positive(name, value):
@@ -103,6 +110,11 @@ def _working_indices(s, closed, count):
     return np.unique(idx)
 
 
+@public("fit_piecewise", tolerance=positive, continuity=one_of(*CONTINUITIES),
+        model=one_of("continuous", "discrete"), max_segments=whole_in(1, MAX_SEGMENTS),
+        closed=optional_flag, hold_ends=flag, no_inflection=flag,
+        max_curvature=optional_positive, max_length=optional_positive,
+        compare_bisection=flag, single_fit=optional_callable)
 def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max_segments=50,
                   closed=None, hold_ends=True, no_inflection=False, max_curvature=None,
                   max_length=None, compare_bisection=True, single_fit=None, start=None):
@@ -111,7 +123,10 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     ``continuity``: "G0" shared points, "G1" shared points and tangents,
     "G2" curvature continuous too.  ``closed``: None detects it.
     ``hold_ends``: the first and last point and (G1, G2) tangent of an open
-    input are held; G0 holds the points only.  Blade limits (each optional, reported per piece):
+    input are held; G0 holds the points only.  Bounds: ``max_segments`` at most
+    ``MAX_SEGMENTS`` (200); a ``max_length`` needing more pieces than ``max_segments``,
+    and a tolerance below ``MIN_RELATIVE_TOLERANCE`` (1e-9) of the length, are refused
+    at once.  Blade limits (each optional, reported per piece):
     ``no_inflection``, ``max_curvature`` (1 / minimum bend radius),
     ``max_length``.  ``compare_bisection`` reports the piece count of §5's
     plain bisection as ``bisection_segments``: split at arc-length middles
@@ -165,6 +180,17 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
 
     s_full = chord_arclength(arr)
     L = float(s_full[-1])
+    if tol < MIN_RELATIVE_TOLERANCE * L:
+        raise ElasticaError(
+            "tolerance %g is below what the fits can resolve on a curve of length %.6g: at "
+            "least %.3g (%g of the length) is needed" % (tol, L, MIN_RELATIVE_TOLERANCE * L,
+                                                        MIN_RELATIVE_TOLERANCE))
+    if limits.max_length is not None and L / limits.max_length > max_segments:
+        # each piece is at most max_length long: fewer than L / max_length pieces cannot do
+        raise ElasticaError(
+            "max_length %g needs at least %d pieces on this curve of length %.6g, more than "
+            "max_segments = %d" % (limits.max_length, math.ceil(L / limits.max_length), L,
+                                   max_segments))
     centre = arr[:-1].mean(axis=0) if closed else arr.mean(axis=0)
     P = (arr - centre) / L
     s = s_full / L
