@@ -7,10 +7,8 @@ objects and their geometry, then saves a screenshot.  Writes result.json and
 exits with 0 only when every check passed.
 """
 
-import json
 import os
 import sys
-import traceback
 
 import FreeCAD as App
 import FreeCADGui as Gui
@@ -18,25 +16,10 @@ import FreeCADGui as Gui
 ROOT = os.environ["ELASTICA_ROOT"]
 OUT = os.environ.get("ELASTICA_TEST_OUTPUT") or os.path.join(ROOT, "test-output", "gui")
 sys.path.insert(0, ROOT)
-checks = []
+from tests.freecad.gui import guikit  # noqa: E402
+from tests.freecad.gui.guikit import check, press, settle  # noqa: E402
 
-
-def check(name, ok, detail=""):
-    checks.append({"check": name, "ok": bool(ok), "detail": str(detail)})
-    App.Console.PrintMessage("GUI-TEST %s %s %s\n" % ("PASS" if ok else "FAIL", name, detail))
-
-
-def settle(n=5):
-    """Process events, then wait while a panel shows its busy bar (fits run in the background)."""
-    import time
-    from PySide import QtGui
-    for _ in range(n):
-        Gui.updateGui()
-    end = time.monotonic() + 300
-    while time.monotonic() < end and any(
-            b.isVisible() for b in Gui.getMainWindow().findChildren(QtGui.QProgressBar, "progressBar")):
-        Gui.updateGui()
-        time.sleep(0.01)
+guikit.WAIT_FOR_FITS = True   # fits run in the background: settle waits for them
 
 
 def panel_widgets():
@@ -46,12 +29,6 @@ def panel_widgets():
     boxes = [b for b in mw.findChildren(QtGui.QDialogButtonBox) if b.isVisible()
              and b.button(QtGui.QDialogButtonBox.Ok) is not None]
     return (forms[0] if forms else None), (boxes[0] if boxes else None)
-
-
-def press(box, which):
-    from PySide import QtGui
-    box.button(getattr(QtGui.QDialogButtonBox, which)).click()
-    settle()
 
 
 def main():
@@ -195,17 +172,4 @@ def main():
     Gui.getMainWindow().grab().save(os.path.join(OUT, "closed_curve_refused.png"))
 
 
-code = 1
-try:
-    main()
-    code = 0 if checks and all(c["ok"] for c in checks) else 1
-except Exception:
-    check("no exception", False, traceback.format_exc())
-finally:
-    os.makedirs(OUT, exist_ok=True)
-    with open(os.path.join(OUT, "result.json"), "w") as f:
-        json.dump({"passed": code == 0, "checks": checks}, f, indent=1)
-    for d in list(App.listDocuments()):
-        App.closeDocument(d)
-    sys.stdout.flush()
-    os._exit(code)
+guikit.run(main, "result.json")

@@ -8,12 +8,10 @@ older ElasticaPiecewise, then saves screenshots.  Writes result_piecewise_design
 when every check passed.
 """
 
-import json
 import math
 import os
 import sys
 import tempfile
-import traceback
 
 import FreeCAD as App
 import FreeCADGui as Gui
@@ -21,25 +19,10 @@ import FreeCADGui as Gui
 ROOT = os.environ["ELASTICA_ROOT"]
 OUT = os.environ.get("ELASTICA_TEST_OUTPUT") or os.path.join(ROOT, "test-output", "gui")
 sys.path.insert(0, ROOT)
-checks = []
+from tests.freecad.gui import guikit  # noqa: E402
+from tests.freecad.gui.guikit import check, press, select, settle  # noqa: E402
 
-
-def check(name, ok, detail=""):
-    checks.append({"check": name, "ok": bool(ok), "detail": str(detail)})
-    App.Console.PrintMessage("GUI-TEST %s %s %s\n" % ("PASS" if ok else "FAIL", name, detail))
-
-
-def settle(n=5):
-    """Process events, then wait while a panel shows its busy bar (fits run in the background)."""
-    import time
-    from PySide import QtGui
-    for _ in range(n):
-        Gui.updateGui()
-    end = time.monotonic() + 300
-    while time.monotonic() < end and any(
-            b.isVisible() for b in Gui.getMainWindow().findChildren(QtGui.QProgressBar, "progressBar")):
-        Gui.updateGui()
-        time.sleep(0.01)
+guikit.WAIT_FOR_FITS = True   # fits run in the background: settle waits for them
 
 
 def panel(name):
@@ -58,19 +41,6 @@ def wait_until(predicate, timeout):
         settle(1)
         time.sleep(0.02)
     return bool(predicate())
-
-
-def press(box, which):
-    from PySide import QtGui
-    box.button(getattr(QtGui.QDialogButtonBox, which)).click()
-    settle()
-
-
-def select(*picks):
-    Gui.Selection.clearSelection()
-    for obj, *sub in picks:
-        Gui.Selection.addSelection(obj, *sub)
-    settle()
 
 
 def touched(doc):
@@ -315,17 +285,4 @@ def main():
     check("screenshot saved", os.path.getsize(shot) > 10000, shot)
 
 
-code = 1
-try:
-    main()
-    code = 0 if checks and all(c["ok"] for c in checks) else 1
-except Exception:
-    check("no exception", False, traceback.format_exc())
-finally:
-    os.makedirs(OUT, exist_ok=True)
-    with open(os.path.join(OUT, "result_piecewise_design.json"), "w") as f:
-        json.dump({"passed": code == 0, "checks": checks}, f, indent=1)
-    for d in list(App.listDocuments()):
-        App.closeDocument(d)
-    sys.stdout.flush()
-    os._exit(code)
+guikit.run(main, "result_piecewise_design.json")

@@ -26,9 +26,22 @@ def check(name, ok, detail=""):
     return ok
 
 
+#: scripts that drive fits through the panels set this: ``settle`` then also waits while
+#: a panel shows its busy bar (the fit runs in the background)
+WAIT_FOR_FITS = False
+
+
 def settle(n=5):
     for _ in range(n):
         Gui.updateGui()
+    if WAIT_FOR_FITS:
+        from PySide import QtGui
+        end = time.monotonic() + 300
+        while time.monotonic() < end and any(
+                b.isVisible()
+                for b in Gui.getMainWindow().findChildren(QtGui.QProgressBar, "progressBar")):
+            Gui.updateGui()
+            time.sleep(0.01)
 
 
 def wait_until(predicate, timeout, step=0.02):
