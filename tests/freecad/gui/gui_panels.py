@@ -204,7 +204,9 @@ def property_editor_units(doc):
             if t.tabText(i) == "Model":
                 t.setCurrentIndex(i)
     guikit.select((feat,))
-    settle(5)
+    # the property editor fills its rows from the selection on later events: a fixed
+    # number of event-loop passes was once not enough (all three checks saw no rows)
+    wait_until(lambda: "Tolerance" in dict(editor_rows()), 20)
     rows = dict(editor_rows())
     check("editor: Tolerance shown with its unit", "µm" in rows.get("Tolerance", ""),
           rows.get("Tolerance"))
