@@ -16,8 +16,14 @@ parameters, R4, max distance).
 
 Dask's nanny by default sets ``OMP/MKL/OPENBLAS_NUM_THREADS=1`` in its
 workers, and a fit's last bits depend on the BLAS thread count, so the
-cluster of the main Dask row keeps this process's environment; the row
-"dask, default worker env" shows Dask's default.
+cluster of the main Dask row keeps this process's environment.  Its
+workers are also set up for CPU-bound tasks (``COMPUTE_CONFIG``): no
+statistical profiler (a stack sample every 10 ms) and the event-loop
+health tick, system monitor and memory monitor every 1–5 s instead of
+every 20–500 ms, and no work stealing (the tasks are dealt evenly).  With Dask's defaults a fit ran ~30 % slower inside a
+worker than in this process (every function alike: the worker's event
+loop keeps taking the core and the GIL); with these settings ~7 %.  The
+row "dask, default config" shows Dask's defaults.
 
     /usr/bin/python3 bench/batch_bench.py [--repeat 1] [--no-dask-default]
 
@@ -41,8 +47,14 @@ from freecad_elastica.engine.examples import BEZIERS, bezier_points  # noqa: E40
 
 SAMPLES = (200, 500, 1000)
 WORKERS = 2
-#: keeps the Dask workers' environment equal to this process's (see the docstring)
-SAME_ENV = {"distributed.nanny.pre-spawn-environ": {"MALLOC_TRIM_THRESHOLD_": 65536}}
+#: keeps the Dask workers' environment equal to this process's, and quiets their
+#: event loop for CPU-bound tasks (see the docstring)
+COMPUTE_CONFIG = {"distributed.nanny.pre-spawn-environ": {"MALLOC_TRIM_THRESHOLD_": 65536},
+                  "distributed.worker.profile.enabled": False,
+                  "distributed.admin.tick.interval": "1s",
+                  "distributed.admin.system-monitor.interval": "5s",
+                  "distributed.worker.memory.monitor-interval": "1s",
+                  "distributed.scheduler.work-stealing": False}
 
 
 def bench_curves(samples=SAMPLES):
@@ -153,10 +165,10 @@ def batch_table(curves, repeat=1, dask_default_env=True):
     rows.append(_row("ProcessPoolExecutor(%d)" % WORKERS, wall, cpu, results, serial))
 
     rows.append(_dask_row(curves, repeat, serial,
-                          "dask LocalCluster(%d×1), same env" % WORKERS, SAME_ENV))
+                          "dask LocalCluster(%d×1), compute config" % WORKERS, COMPUTE_CONFIG))
     if dask_default_env:
         rows.append(_dask_row(curves, repeat, serial,
-                              "dask LocalCluster(%d×1), default worker env" % WORKERS, {}))
+                              "dask LocalCluster(%d×1), default config" % WORKERS, {}))
     return rows
 
 
