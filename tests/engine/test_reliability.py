@@ -191,6 +191,32 @@ def test_every_accepted_elastica_is_finite():
             assert np.all(np.isfinite(values)), el
 
 
+def test_the_probe_free_regime_is_finite():
+    """Below PROBE_FREE_K and PROBE_FREE_S a user's Elastica is accepted without a probe
+    evaluation: every accepted one must evaluate finitely everywhere (points, speed,
+    curvature, angle and the Jacobians), k log-uniform over 1e-12 … 1e6 and near 1."""
+    from freecad_elastica.engine.continuous.elastica import PROBE_FREE_K, PROBE_FREE_S
+    rng = np.random.default_rng(31)
+    t = np.linspace(0.0, 1.0, 129)
+    checked = 0
+    for i in range(1500):
+        k = (float(10 ** rng.uniform(-12, np.log10(PROBE_FREE_K))) if i % 3
+             else float(1.0 + rng.choice([-1, 1]) * 10 ** rng.uniform(-16, -1)))
+        s0 = float(rng.uniform(-1, 1) * 10 ** rng.uniform(-3, np.log10(PROBE_FREE_S)))
+        end = float(rng.uniform(-1, 1) * 10 ** rng.uniform(-3, np.log10(PROBE_FREE_S)))
+        S = float(10 ** rng.uniform(-100, 100))
+        try:
+            el = Elastica(k, s0, (end - s0) or 1.0, S, float(rng.uniform(-4, 4)),
+                          float(rng.normal() * S), float(rng.normal() * S))
+        except ElasticaError:
+            continue
+        checked += 1
+        for values in (el.points(t), el.velocity(t), el.curvature(t), el.tangent_angle(t),
+                       el.jacobian(t), el.tangent_angle_jacobian(t)):
+            assert np.all(np.isfinite(values)), el
+    assert checked >= 1000
+
+
 @pytest.mark.parametrize("t", [float("nan"), None, [0.5, float("inf")], "abc", [[0.1, None]]])
 def test_points_refuses_parameters_that_are_not_finite_numbers(t):
     el = Elastica(0.5, 0.0, 1.0, 1.0, 0.0)

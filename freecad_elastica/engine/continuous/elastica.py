@@ -50,6 +50,11 @@ K_LIMIT = 1e100
 S_LIMIT = 1e15
 #: the most samples ``points(n)`` makes
 MAX_SAMPLES = 10_000_000
+#: within k <= PROBE_FREE_K and |s| <= PROBE_FREE_S the analytic size bounds of
+#: ``_check_evaluable`` suffice (the Jacobi functions are finite there: tested on random
+#: parameters in test_reliability); beyond, a 5-point probe evaluation is made too
+PROBE_FREE_K = 1e6
+PROBE_FREE_S = 1e6
 
 
 def _flat(s):
@@ -190,6 +195,8 @@ class Elastica:
             raise ElasticaError("these parameters give a curve that cannot be evaluated in "
                                 "floating point (its coordinates, speed or curvature overflow): %s"
                                 % self._text())
+        if kb <= PROBE_FREE_K and s_max <= PROBE_FREE_S:
+            return             # a user's everyday curve: no evaluation needed to know it
         with np.errstate(all="ignore"):
             probe = self.points(np.linspace(0.0, 1.0, 5))
         if not (np.all(np.isfinite(probe)) and np.abs(probe).max() <= 1e300):
