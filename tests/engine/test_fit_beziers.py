@@ -62,6 +62,14 @@ def exhaustive_objective(pts, mode):
     """
     import importlib
     cf = importlib.import_module("freecad_elastica.engine.continuous.fit")
+    from freecad_elastica.engine.guard import entered
+    # the engine's internals, run as fit runs them: inside the engine, where a wild trial
+    # shape is the objective's to judge (a user's Elastica(...) would refuse s0 = 6e17)
+    with entered():
+        return _exhaustive(cf, pts, mode)
+
+
+def _exhaustive(cf, pts, mode):
     problem, _ = cf.make_problem(pts, mode)
     red = problem.reduced()
     solved = []
