@@ -206,7 +206,9 @@ def to_geometric(problem, red, q):
         # with free ends the first and last samples sit at t = 0 and 1 (fit_projection.recut)
         t_ends = feet(curve, problem.P[[0, -1]], np.array([0.0, 1.0]))
         full = np.concatenate([[t_ends[0]], tau[1:-1], [t_ends[1]]])
-        q_new, full = recut(q, full)
+        # re-cut the curve's own (k >= 0) shape: a reduced q with k < 0 is its mirror
+        # form (−k, −s0, −ℓ, −a), whose (k, s0, ℓ) do not go with the curve's S and φ
+        q_new, full = recut(np.array([curve.k, curve.s0, curve.ell]), full)
         if not (q_new[2] != 0 and np.all(np.isfinite(full))):
             return None
         p = np.array([q_new[0], q_new[1], q_new[2], curve.S, curve.phi, curve.x0, curve.y0])
