@@ -31,6 +31,9 @@ K_MAX = 30.0
 #: evaluations of one reduced solve and of the geometric stage
 REDUCED_EVAL = 40
 FOOT_EVAL = 40
+#: the geometric LM stops when a step promises or gains less than this fraction of F:
+#: SLSQP's finish then confirms the point to the same relative gain (fit_foot.CONFIRM_GAIN)
+GEOMETRIC_FTOL = 1e-8
 #: evaluation budget of each fallback polish run
 POLISH_EVAL = 400
 #: the reduced stage stops when a step gains less than this fraction of F (the
@@ -185,8 +188,8 @@ def reduced_solve(problem, q, *, max_eval=REDUCED_EVAL, best_f=np.inf, red=None,
         return res[0], res[1], c, C
 
     before = red.evaluations
-    out = solve(_charted(model, chart), chart.to_z(np.asarray(q, dtype=float)), max_eval=max_eval, ftol=REDUCED_FTOL,
-                f_abs=F_ABS, give_up=give_up)
+    out = solve(_charted(model, chart), chart.to_z(np.asarray(q, dtype=float)), max_eval=max_eval,
+                ftol=REDUCED_FTOL, f_abs=F_ABS, give_up=give_up, second_order=True)
     out.x = chart.to_q(out.x)
     problem.evaluations += red.evaluations - before
     return out, red
@@ -241,8 +244,8 @@ def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL, best_f=np.inf):
         else:
             chart = LogChart(p[:3])
             model = _charted(held.model, chart)
-        lm = solve(model, chart.to_z(p[:3]), max_eval=max_eval, ftol=1e-10,
-                   f_abs=F_ABS, give_up=_give_up_above(best_f))
+        lm = solve(model, chart.to_z(p[:3]), max_eval=max_eval, ftol=GEOMETRIC_FTOL,
+                   f_abs=F_ABS, give_up=_give_up_above(best_f), second_order=True)
         problem.evaluations += held.evaluations
         q_lm = chart.to_q(lm.x)
         if not np.isfinite(lm.f) or q_lm is None or held.model(q_lm) is None:
@@ -254,12 +257,12 @@ def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL, best_f=np.inf):
     charted = ChartedProblem(fp, p)
     v0 = charted.chart.to_v(p)
     if charted.regular(v0):
-        lm = solve(charted.model, v0, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS,
+        lm = solve(charted.model, v0, max_eval=max_eval, ftol=GEOMETRIC_FTOL, f_abs=F_ABS,
                    give_up=_give_up_above(best_f))
         p_lm = charted.to_p(lm.x)
         lm.x = p_lm if p_lm is not None else p
     else:
-        lm = solve(fp.model, p, max_eval=max_eval, ftol=1e-10, f_abs=F_ABS,
+        lm = solve(fp.model, p, max_eval=max_eval, ftol=GEOMETRIC_FTOL, f_abs=F_ABS,
                    give_up=_give_up_above(best_f))
     problem.evaluations += fp.evaluations - before
     if not np.isfinite(lm.f):

@@ -8,7 +8,11 @@ each rejected step (a far infeasible start), and N an orthonormal basis of
 their null space.  A thin QR of J, taken once per evaluation, makes every
 damped solve a 7×7 problem whatever the number of residuals.  A step is kept
 when it lowers the exact ℓ1 merit F + ρ|c|₁ (ρ above twice the multipliers'
-estimate); μ follows Nielsen's rule.  It stops when a kept step promises less
+estimate); μ follows Nielsen's rule.  With ``second_order=True`` a step rejected
+because it left the curved constraint set is retried once with a second-order
+correction (−C⁺c at the trial point, least norm in the scaled variables): without
+it a solve along a curved constraint crawls in steps short enough to stay near
+the set (the Maratos effect; seen as 40 evaluations of 3 per kept step).  It stops when a kept step promises less
 than ``ftol``·F, moves x by less than ``xtol`` (scaled), or the evaluation
 budget is spent.  Gauss–Newton quality near a solution: quadratic on
 zero-residual problems, which is what exact recovery needs.
@@ -52,7 +56,7 @@ def _merit(f, c, rho):
 
 
 def solve(model, x0, *, max_eval=60, ftol=1e-12, xtol=1e-13, f_abs=0.0, mu0=1e-6,
-          give_up=None):
+          give_up=None, second_order=False):
     """Minimize ½|r|² s.t. c = 0 from x0 (see module doc).
 
     ``give_up(f, evaluations, x)`` → True ends the solve early (a multi-start
@@ -60,10 +64,17 @@ def solve(model, x0, *, max_eval=60, ftol=1e-12, xtol=1e-13, f_abs=0.0, mu0=1e-6
     arriving at a minimum another start has already found).
     """
     with np.errstate(over="ignore", invalid="ignore"):   # wild trial steps are rejected, not warned
-        return _solve(model, x0, max_eval, ftol, xtol, f_abs, mu0, give_up)
+        return _solve(model, x0, max_eval, ftol, xtol, f_abs, mu0, give_up, second_order)
 
 
-def _solve(model, x0, max_eval, ftol, xtol, f_abs, mu0, give_up):
+def _correction(c, C, D):
+    """The least-norm step (scaled by D) that zeroes the linearized constraints c + Cδ."""
+    U, sv, Vt = np.linalg.svd(C / D, full_matrices=False)
+    m = int(np.sum(sv > 1e-14 * max(float(sv.max()), 1e-300)))
+    return -(Vt[:m].T @ ((U[:, :m].T @ c) / sv[:m])) / D
+
+
+def _solve(model, x0, max_eval, ftol, xtol, f_abs, mu0, give_up, second_order):
     x = np.asarray(x0, dtype=float)
     state = model(x)
     evals = 1
@@ -129,6 +140,23 @@ def _solve(model, x0, max_eval, ftol, xtol, f_abs, mu0, give_up):
             f2 = 0.5 * float(r2 @ r2)
             gain = _merit(f, c, rho) - _merit(f2, c2, rho)
             ratio = gain / pred if pred > 0 else -1.0
+            off_set = _violation(c2) > 2.0 * max(_violation(c), C_TOL)
+            if (second_order and off_set and evals < max_eval and np.isfinite(f2)
+                    and not (ratio > 1e-4 and _violation(c2) <= max(_violation(c), C_ALLOW))):
+                fix = _correction(c2, C2, D)
+                # a second-order correction is small beside the step; a large one means
+                # the linearization failed (a far trial point), and it is not tried
+                soc = None
+                if np.all(np.isfinite(fix)) and np.max(np.abs(fix * D)) <= np.max(np.abs(ds)):
+                    x_soc = x_new + fix
+                    soc = model(x_soc)
+                    evals += 1
+                if soc is not None:
+                    f3 = 0.5 * float(soc[0] @ soc[0])
+                    gain3 = _merit(f, c, rho) - _merit(f3, soc[2], rho)
+                    if np.isfinite(f3) and gain3 > gain:
+                        x_new, new, (r2, J2, c2, C2), f2, gain = x_soc, soc, soc, f3, gain3
+                        ratio = gain / pred if pred > 0 else -1.0
         if (new is not None and np.isfinite(f2) and ratio > 1e-4
                 and _violation(c2) <= max(_violation(c), C_ALLOW)):
             x, r, J, c, C, f = x_new, r2, J2, c2, C2, f2

@@ -409,7 +409,7 @@ def _continue_lm(charted, y0, n_eq, lower, max_iter, xtol):
         return r, J, c, C
     # its step test is scaled by the Jacobian's column norms (~1/scale here): the decrease
     # and rejection tests end it instead
-    out = lm_solve(model, y0, max_eval=max_iter, ftol=1e-14, xtol=1e-16 * xtol)
+    out = lm_solve(model, y0, max_eval=max_iter, ftol=1e-14, xtol=1e-16 * xtol, second_order=True)
     if not np.isfinite(out.f):
         return y0, out.evaluations, False, out.message
     return out.x, out.evaluations, out.converged, out.message
