@@ -45,10 +45,12 @@ from ..results import FitResult
 #: scanned shapes taken into the ranking (best turning profiles first)
 N_SCAN = 12
 #: starts solved by the reduced stage (best by one evaluation of the objective)
-N_SOLVE = 10
+N_SOLVE = 8
 #: evaluations each ranked start gets before the race is judged, and how many of the
-#: unfinished ones then run to the end (:func:`_probe_and_continue`)
-PROBE_EVAL = 6
+#: unfinished ones then run to the end (:func:`_probe_and_continue`).  On the 96 Bézier
+#: cases of bench/fit_bench.py and bench/global_check.py (60, 200, 1000 samples) 6 starts
+#: with 3 or 4 probe evaluations still reach every answer and 5 miss two; 8 keep a margin
+PROBE_EVAL = 3
 N_CONTINUE = 2
 #: reduced solutions within this factor of the best go on to the geometric stage (at most 2)
 GEOMETRIC_RATIO = 1.3
@@ -413,8 +415,10 @@ def _choose(problem, pts, candidates, residuals, init_curve, mode):
     w = problem.weights * problem.scale
     scored = []
     for curve, out, iters, tau in candidates:
-        tau = foot_parameters(curve, pts, problem.tau0 if tau is None else tau,
-                              iterations=30)
+        # a fitted candidate comes with its converged feet (one Newton step polishes them
+        # in the input's frame); an exact line or arc starts from the chord parameters
+        tau = (foot_parameters(curve, pts, problem.tau0, iterations=30) if tau is None
+               else foot_parameters(curve, pts, tau, iterations=1))
         if mode.startswith("ends"):
             tau[0], tau[-1] = 0.0, 1.0
         d = curve.points(tau) - pts

@@ -118,19 +118,32 @@ class FootProblem:
         self.sw = np.sqrt(w)
         self.n_eq = self.n_eq_of[mode]
         self.evaluations = 0
-        self._key = self._val = None
+        self._memo = {}               # the last few evaluations by p (see _remember)
         self.frozen_feet = None       # set by slsqp_finish: F⊥ a function of p alone
+
+    #: evaluations kept: SLSQP's best point is seldom its last, and the finish asks
+    #: for the feet there again
+    MEMO = 4
+
+    def forget(self):
+        """Drop the kept evaluations (the frozen feet changed what an evaluation gives)."""
+        self._memo = {}
+
+    def _remember(self, key, value):
+        if len(self._memo) >= self.MEMO:
+            self._memo.pop(next(iter(self._memo)))
+        self._memo[key] = value
+        return value
 
     def _evaluate(self, p):
         key = tuple(float(v) for v in p)
-        if key == self._key:
-            return self._val
+        if key in self._memo:
+            return self._memo[key]
         self.evaluations += 1
         try:
             el, mirrored = signed_curve(p)
         except ElasticaError:        # S <= 0 or ℓ = 0: outside the model's domain
-            self._key, self._val = key, None
-            return None
+            return self._remember(key, None)
         n = len(self.P)
         tau = (self.frozen_feet if self.frozen_feet is not None else self.tau).copy()
         with np.errstate(all="ignore"):
@@ -170,12 +183,10 @@ class FootProblem:
             c, C = np.concatenate(rows), np.vstack(jac)
         if not (np.all(np.isfinite(r)) and np.all(np.isfinite(Jr))
                 and (c is None or (np.all(np.isfinite(c)) and np.all(np.isfinite(C))))):
-            self._key, self._val = key, None
-            return None
+            return self._remember(key, None)
         if self.frozen_feet is None:
             self.tau = tau                               # warm start for the next point
-        self._key, self._val = key, (r, Jr, c, C, tau)
-        return self._val
+        return self._remember(key, (r, Jr, c, C, tau))
 
     # -- Levenberg–Marquardt ----------------------------------------------
     def model(self, p):
@@ -249,7 +260,8 @@ def slsqp_finish(prob, p, max_eval=3):
                        % (CONFIRM_GAIN, out.evaluations))
     out.x = p + M @ out.x
     prob.frozen_feet = None
-    prob._key = None
+    # the evaluations with frozen feet stay kept: their feet are converged too, and the
+    # finish asks for those at SLSQP's best point
     return out
 
 

@@ -119,7 +119,7 @@ def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400, intri
         feet_now = foot.feet_at(to_p(x0) if intrinsic else x0)
         if feet_now is not None:
             foot.frozen_feet = feet_now.copy()
-            foot._key = None
+            foot.forget()
 
         def fun(y, x0=x0, M=M):
             f, g = obj.fun(x0 + M @ y)
@@ -152,7 +152,7 @@ def polish(el, P, w, tau, mode, *, theta_a=0.0, theta_b=0.0, max_eval=400, intri
             status = "restarted SLSQP moves the curve < max(1e-9 L, 5% of the residual)"
             break
     foot.frozen_feet = None
-    foot._key = None
+    foot.forget()
     violation = float(np.max(np.abs(prob.eq(p)[0]))) if n_eq else 0.0
     result = SLSQPOutcome(x=p, f=f_prev, evaluations=evals, iterations=iters,
                           converged=status is not None,
