@@ -6,12 +6,17 @@ a fresh ``Elastica(k, s0, ell, S, phi, x0, y0)`` plus ``.points(t)`` with
 len(t) = n, timed in the same run at the same n (median of a few hundred
 repetitions, on the initializer's start curve of C-shallow at that n, k moved
 by a relative 1e-9 each time so that no per-k constant is reused, as in a fit).
+Each row's cost is its time over the unit timed right after it (100
+repetitions), so that load from other processes on a shared machine
+changes both alike; the unit printed below the table is a separate median.
 R4 of every answer (the fit's and the peers') is measured the same way: by
 foot points (``foot_parameters``, 30 Newton steps from the chord parameters).
 Peers (free mode only): ``scipy.optimize.least_squares`` "lm" and "trf" on
 the §4 residuals sqrt(w_i)·(γ(τ_i) − P_i), 7 parameters, analytic
 Jacobian, from the initializer's start ("skip" where that start is no
-elastica, e.g. an arc; "fail" where the peer raised).
+elastica, e.g. an arc; "fail" where the peer raised), and "lm" from each of
+the fit's own 3 best ranked starts (the best answer kept; the ranking's time
+counted).
 
     /usr/bin/python3 bench/fit_bench.py [--table cold|warm|scaling|batch|all] [--quick]
                                         [--max-n 100000]
@@ -40,8 +45,15 @@ MODES = {"free": {}, "ends+tangents": {"fix_endpoints": True, "fix_tangents": Tr
 _EVAL_CACHE = {}
 
 
-def model_eval_time(n, reps=300):
-    """Median CPU seconds of Elastica(*params) + .points(t), len(t) = n."""
+def model_eval_time(n, reps=300, fresh=False):
+    """Median CPU seconds of Elastica(*params) + .points(t), len(t) = n.
+
+    ``fresh``: measured now (``reps`` repetitions) and not cached: a row's cost is
+    its fit time over the unit timed right after it, so that a load that comes and
+    goes on a shared machine changes both alike.
+    """
+    if fresh:
+        _EVAL_CACHE.pop(n, None)
     if n not in _EVAL_CACHE:
         params = initial_guess(bezier_points("C-shallow", n)).elastica.params
         t = np.linspace(0.0, 1.0, n)
@@ -56,7 +68,10 @@ def model_eval_time(n, reps=300):
             Elastica(*p).points(t)
             times.append(time.process_time() - t0)
         _EVAL_CACHE[n] = float(np.median(times))
-    return _EVAL_CACHE[n]
+    value = _EVAL_CACHE[n]
+    if fresh:
+        del _EVAL_CACHE[n]
+    return value
 
 
 def cpu(func):
@@ -72,6 +87,40 @@ def foot_r4(curve, pts):
     tau = foot_parameters(curve, pts, sample.tau, iterations=30)
     d = np.hypot(*(curve.points(tau) - pts).T)
     return r4(0.5 * float(np.sum(sample.weights * d * d)), sample.length)
+
+
+def fit_starts(pts, keep=3):
+    """The fit's own ``keep`` best ranked starts (initializer and shape table, one
+    evaluation each) as Elastica of the input's frame, and the CPU seconds they took."""
+    from freecad_elastica.engine.continuous.fit import make_problem, ranked_starts
+    from freecad_elastica.engine.guard import entered
+    t0 = time.process_time()
+    with entered():
+        problem, guess = make_problem(np.asarray(pts, dtype=float), "free")
+        qs, red = ranked_starts(problem, guess, keep)
+        starts = []
+        for q in qs:
+            curve = red.elastica(q)
+            if curve is not None:
+                starts.append(problem.to_user(curve))
+    return starts, time.process_time() - t0
+
+
+def peer_from_fit_starts(pts, method):
+    """``peer`` from each of the fit's 3 best starts; the best answer by foot-point R4
+    (the ranking's time included)."""
+    starts, t_rank = fit_starts(pts)
+    best, t_all = None, t_rank
+    for start in starts:
+        try:
+            t_p, el = cpu(lambda: peer(pts, start, method))
+        except Exception:  # noqa: BLE001 - a peer's failure is a result
+            continue
+        t_all += t_p
+        r = foot_r4(el, pts)
+        if best is None or r < best:
+            best = r
+    return best, t_all
 
 
 def peer(pts, start, method):
@@ -112,9 +161,11 @@ def fmt(x, spec="%.3g"):
 def table_cold(names):
     print("## Cold fits\n")
     print("| Bézier | n | mode | fit CPU (ms) | cost (model evals) | R4 fit | converged "
-          "| R4 lm | lm CPU (ms) | R4 trf | trf CPU (ms) | R4 best | fit gap to best |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| R4 lm | lm CPU (ms) | R4 trf | trf CPU (ms) | R4 lm, fit's 3 starts "
+          "| its CPU (ms) | R4 best | fit gap to best |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     costs, within, ratios_lm, ratios_trf = {}, {m: [0, 0] for m in MODES}, [], []
+    ratios_lm3, peer_r4 = [], {}
     for n in (200, 1000):
         t_eval = model_eval_time(n)
         for mode, kw in MODES.items():
@@ -126,7 +177,7 @@ def table_cold(names):
                     print("| %s | %d | %s | fit raised: %s |" % (name, n, mode, exc))
                     continue
                 r_fit = foot_r4(res.elastica, pts)
-                cost = t_fit / t_eval
+                cost = t_fit / model_eval_time(n, reps=100, fresh=True)
                 costs.setdefault((mode, n), []).append(cost)
                 peers = {}
                 if mode == "free":
@@ -140,6 +191,10 @@ def table_cold(names):
                             peers[method] = (foot_r4(el, pts), t_p)
                         except Exception:  # noqa: BLE001 - a peer's failure is a result
                             peers[method] = (None, None)
+                    peers["lm3"] = peer_from_fit_starts(pts, "lm")
+                    if isinstance(peers["lm3"][1], float):
+                        ratios_lm3.append(t_fit / peers["lm3"][1])
+                        peer_r4.setdefault(("lm3", n), []).append((peers["lm3"][0], r_fit))
                     if isinstance(peers["lm"][1], float):
                         ratios_lm.append(t_fit / peers["lm"][1])
                     if isinstance(peers["trf"][1], float):
@@ -150,7 +205,7 @@ def table_cold(names):
                 within[mode][0] += gap <= 0.02
                 within[mode][1] += 1
                 cells = []
-                for method in ("lm", "trf"):
+                for method in ("lm", "trf", "lm3"):
                     if mode != "free":
                         cells += ["—", "—"]
                     else:
@@ -172,6 +227,13 @@ def table_cold(names):
         print("- median CPU time ratio fit / lm: %.2f" % np.median(ratios_lm))
     if ratios_trf:
         print("- median CPU time ratio fit / trf: %.2f" % np.median(ratios_trf))
+    if ratios_lm3:
+        print("- median CPU time ratio fit / (lm from the fit's 3 best starts): %.2f"
+              % np.median(ratios_lm3))
+        for (name, n), pairs in sorted(peer_r4.items()):
+            at_best = sum(r is not None and r <= 1.02 * f for r, f in pairs)
+            print("- %s at n = %d: within 2 %% of the fit's R4 on %d of %d"
+                  % (name, n, at_best, len(pairs)))
     print()
 
 
@@ -199,6 +261,7 @@ def table_warm(names, n=200):
                 t_warm, warm = cpu(lambda: fit(pts2, start=cold.elastica, **kw))
             except ElasticaError as exc:
                 raised = "yes: %s" % exc
+            t_eval = model_eval_time(n, reps=100, fresh=True)     # this row's unit
             if warm is not None:
                 warm_costs.append(t_warm / t_eval)
                 ratio = warm.R4 / cold2.R4 if cold2.R4 > 0 else 1.0
@@ -209,7 +272,7 @@ def table_warm(names, n=200):
                      fmt(warm and ratio, "%.4f"), raised, warm and warm.converged,
                      cold2.converged))
     print()
-    print("- model evaluation at n = %d: %.3f ms CPU" % (n, 1e3 * t_eval))
+    print("- model evaluation at n = %d: %.3f ms CPU" % (n, 1e3 * model_eval_time(n)))
     if warm_costs:
         print("- median warm cost: %.0f model evaluations" % np.median(warm_costs))
     print("- warm R4 within 2 %% of cold: %d of %d" % tuple(within))
