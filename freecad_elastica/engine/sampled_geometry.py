@@ -60,6 +60,7 @@ import numpy as np
 
 from .errors import ElasticaError
 from .inputs import chord_arclength, trapezoid_weights
+from .noisy_geometry import binned_geometry
 
 #: degree of the local polynomials
 DEGREE = 5
@@ -295,11 +296,23 @@ def estimate_geometry(points, *, half_window=None):
 
     ``points`` must already be clean (see ``inputs.clean_points``).  With
     ``half_window`` given, that m is used instead of the data-driven choice.
+    When the noise dominates the spacing the estimate comes from bin means
+    (:mod:`.noisy_geometry`; never with ``half_window`` given).
     """
     xy = np.asarray(points, dtype=float)
     n = len(xy)
     if n < 3:
         raise ElasticaError("at least 3 points are needed to estimate curvature; got %d" % n)
+    if half_window is None:
+        binned = binned_geometry(xy, _local_geometry, SampledGeometry)
+        if binned is not None:
+            return binned
+    return _local_geometry(xy, half_window)
+
+
+def _local_geometry(xy, half_window=None):
+    """The local-polynomial estimate of the module doc (``xy`` clean, n ≥ 3)."""
+    n = len(xy)
     c = chord_arclength(xy)
     if not c[-1] > 0:
         raise ElasticaError("the curve has zero length")
