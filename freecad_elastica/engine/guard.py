@@ -35,15 +35,31 @@ def inside_engine():
     return getattr(_state, "depth", 0) > 0
 
 
+def outermost_entry():
+    """The name of the entry point the caller came in by in this thread (None outside)."""
+    return getattr(_state, "entry", None) if inside_engine() else None
+
+
 class entered:
-    """Context manager: mark this thread as inside the engine (nested entries pass through)."""
+    """Context manager: mark this thread as inside the engine (nested entries pass through).
+
+    ``entry`` names the entry point; it is recorded when this is the outermost one
+    (``fit`` leaves out outliers only when called as the outermost entry, :mod:`.robust`).
+    """
+
+    def __init__(self, entry=None):
+        self.entry = entry
 
     def __enter__(self):
+        self.previous = getattr(_state, "entry", None)
+        if getattr(_state, "depth", 0) == 0:
+            _state.entry = self.entry
         _state.depth = getattr(_state, "depth", 0) + 1
         return self
 
     def __exit__(self, *exc):
         _state.depth -= 1
+        _state.entry = self.previous
         return False
 
 
@@ -98,7 +114,7 @@ def public(entry, rescale=None, **checks):
             if inside_engine():
                 return fn(*args, **kwargs)
             try:
-                with entered(), np.errstate(all="ignore"):
+                with entered(entry), np.errstate(all="ignore"):
                     return call(args, kwargs)
             except ElasticaError:
                 raise

@@ -1,7 +1,7 @@
 """The result object shared by the continuous and the discrete fits."""
 
 import dataclasses
-from typing import Any, Dict, Optional
+from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
@@ -13,6 +13,10 @@ class FitResult:
     ``R4`` is Brander et al.'s normalized L² distance R4 = sqrt(2F/L³) (§4)
     of the fitted curve; ``residuals`` holds R1–R4 of the *start*
     (the affine initializer).  Distances are in the units of the input.
+    ``outliers``: indices (rows of ``points``) of the samples the fit left out
+    as gross outliers (:mod:`.robust`); the distances, ``R4`` and the
+    objective are then those of the samples kept, and ``points`` still holds
+    a foot point for every sample.  Empty for every other fit.
     """
 
     elastica: Any
@@ -34,6 +38,7 @@ class FitResult:
     length: float = 0.0
     fix_endpoints: bool = False
     fix_tangents: bool = False
+    outliers: Tuple[int, ...] = ()
 
     def to_dict(self, *, with_points=True):
         """A JSON-ready dictionary (floats, lists, strings only)."""
@@ -56,6 +61,7 @@ class FitResult:
             "length": float(self.length),
             "fix_endpoints": bool(self.fix_endpoints),
             "fix_tangents": bool(self.fix_tangents),
+            "outliers": [int(i) for i in self.outliers],
         }
         if with_points:
             out["points"] = np.asarray(self.points, dtype=float).tolist()

@@ -41,6 +41,7 @@ from ..inputs import angle_pair, clean_points, flag
 from ..sampled_geometry import dense_geometry, estimate_geometry
 from ..objective import r4
 from ..results import FitResult
+from ..robust import rejecting_outliers
 
 #: scanned shapes taken into the ranking (best turning profiles first)
 N_SCAN = 12
@@ -265,6 +266,7 @@ def _check_max_iter(max_iter):
 
 
 @public("fit", rescale=rescale_fit, fix_endpoints=flag, fix_tangents=flag, tangents=angle_pair)
+@rejecting_outliers
 def fit(points, *, fix_endpoints=False, fix_tangents=False, start=None, max_iter=None,
         tangents=None):
     """Fit one elastica segment to an ordered planar sample.

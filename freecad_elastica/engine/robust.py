@@ -1,0 +1,170 @@
+"""Gross outliers of a scanned sample: found, left out of the fit, reported.
+
+One sample 0.5·L off the curve among 1,000 with noise 0.01·L weighs as much
+in the least-squares objective as ~2,500 inliers, so 1 % of such samples
+decide the fit.  They are handled by rejection with a documented threshold
+(a hard rule, so that the answer is the ordinary least-squares fit of the
+samples kept, and the samples left out can be named):
+
+* *Pre-screen* (before any fit, so that the outliers cannot spoil the
+  geometry estimate and the start): each sample is compared with the
+  coordinate-wise median of the midpoints of its neighbour pairs
+  (x_{i−j} + x_{i+j})/2, j = 1…``PAIRS`` (one-sided extrapolations at the
+  ends); a midpoint is off a smooth curve by only j²h²κ/2, and the median
+  ignores pairs spoiled by another outlier.  A *suspect* is a sample
+  farther from it than ``GROSS`` times the median of these distances and
+  than ``SPAN`` times the sample spacing (clean curves are never that far
+  off: it would take a turning of ~0.3 rad per sample).
+* *Rule on the fit* (the outliers reported): the distance d_i of each
+  sample to the fitted curve is compared with σ_r = 1.4826·median(d) (the
+  noise level, the outliers barely move a median); sample i is an outlier
+  when d_i > ``CUT``·σ_r, d_i also exceeds the median d of its ``NEAR``
+  neighbours on each side by ``CUT``·σ_r (an outlier is isolated: the
+  smooth misfit of a curve that is no elastica is not one) and
+  d_i > ``ROUND_OFF``·L.  Under Gaussian noise P(d > 5σ) ≈ 6e-7 per sample.
+* The fit is repeated on the samples kept until the outliers of the rule
+  are the samples left out (at most ``ROUNDS`` fits).  When the
+  pre-screen finds nothing and the rule finds nothing in the ordinary fit,
+  that fit is returned untouched, so clean input gives the same answer
+  bit for bit.  Held end samples are never outliers (they are conditions).
+
+The same wrapper re-places the ends of a free fit to noise-dominated
+samples (:mod:`.extent`).  Only a call of ``fit`` from outside the engine (or through ``fit_many``)
+rejects outliers: the piecewise search's span fits keep every sample, its
+tolerance is a promise about all of them.
+"""
+
+import dataclasses
+import functools
+
+import numpy as np
+
+from . import guard
+from .extent import foot_parameters_extended, with_noisy_ends
+from .inputs import clean_points
+from .noise_level import noise_level
+
+#: neighbour pairs whose midpoints predict a sample in the pre-screen
+PAIRS = 5
+#: a suspect is farther from its prediction than GROSS × the median such distance ...
+GROSS = 6.0
+#: ... and than SPAN × the sample spacing
+SPAN = 4.0
+#: the rule on the fit: distances beyond CUT × σ_r, isolated among NEAR neighbours a side
+CUT = 5.0
+NEAR = 10
+#: distances below this fraction of the length are round-off, never outliers
+ROUND_OFF = 1e-9
+#: how far (in sample spacings) past its ends the fitted curve is continued for the rule
+REACH = 3.0
+#: fits at most, the ordinary one included
+ROUNDS = 4
+#: fewest samples on which outliers are looked for
+MIN_SAMPLES = 20
+
+
+def _predictions(xy):
+    """(n, PAIRS, 2) predictions of each sample from its neighbours, and (n, PAIRS, 2) chords
+    x_{i+j} − x_{i−j} along the curve there (see module doc)."""
+    n = len(xy)
+    pred, chords = np.empty((n, PAIRS, 2)), np.empty((n, PAIRS, 2))
+    i = np.arange(n)
+    for j in range(1, PAIRS + 1):
+        lo, hi = i - j, i + j
+        a, b = xy[np.clip(lo, 0, n - 1)], xy[np.clip(hi, 0, n - 1)]
+        # near an end: linear extrapolation 2x_{i±j} − x_{i±2j} from the side that has room
+        f1, f2 = xy[np.clip(i + j, 0, n - 1)], xy[np.clip(i + 2 * j, 0, n - 1)]
+        b1, b2 = xy[np.clip(i - j, 0, n - 1)], xy[np.clip(i - 2 * j, 0, n - 1)]
+        start, end = (lo < 0)[:, None], (hi >= n)[:, None]
+        one_sided = np.where(start, 2 * f1 - f2, 2 * b1 - b2)
+        pred[:, j - 1] = np.where(start | end, one_sided, 0.5 * (a + b))
+        chords[:, j - 1] = np.where(start, f2 - f1, np.where(end, b1 - b2, b - a))
+    return pred, chords
+
+
+def suspects(xy):
+    """Boolean mask of the pre-screen's suspects (all False for fewer than MIN_SAMPLES).
+
+    Only the part of a sample's offset normal to the curve counts: unevenly spaced
+    samples are off their neighbours' midpoints *along* the curve by half the
+    difference of the spacings, which says nothing about outliers.
+    """
+    n = len(xy)
+    if n < MIN_SAMPLES:
+        return np.zeros(n, dtype=bool)
+    pred, chords = _predictions(xy)
+    unit = chords / np.maximum(np.hypot(chords[..., 0], chords[..., 1]), 1e-300)[..., None]
+    # the median direction: a pair spoiled by an outlier does not turn it
+    direction = np.median(unit, axis=1)
+    direction /= np.maximum(np.hypot(direction[:, 0], direction[:, 1]), 1e-300)[:, None]
+    off = xy - np.median(pred, axis=1)
+    e = np.abs(direction[:, 0] * off[:, 1] - direction[:, 1] * off[:, 0])
+    spacing = noise_level(xy).spacing
+    return (e > GROSS * np.median(e)) & (e > SPAN * spacing)
+
+
+def rule(d, length, held_ends):
+    """Boolean mask of the outliers among the distances ``d`` to the fitted curve."""
+    n = len(d)
+    if n < MIN_SAMPLES or not np.max(d) > ROUND_OFF * length:
+        return np.zeros(n, dtype=bool)
+    sigma = 1.4826 * float(np.median(d))
+    # the median over 2·NEAR + 1 samples around each (shifted inwards at the ends, so that
+    # an end sample is compared with its neighbours, not with copies of itself)
+    w = min(2 * NEAR + 1, n)
+    starts = np.clip(np.arange(n) - NEAR, 0, n - w)
+    near = np.median(d[starts[:, None] + np.arange(w)], axis=1)
+    out = (d > CUT * sigma) & (d - near > CUT * sigma) & (d > ROUND_OFF * length)
+    if held_ends:
+        out[[0, -1]] = False
+    return out
+
+
+def distances(curve, xy, margin=0.0):
+    """(distance, foot point) of every sample on ``curve`` continued ``margin`` beyond each end
+    (in t).  The rule uses ``REACH`` sample spacings: an end sample left out lies past the end
+    of the fit by about one spacing, which does not make it an outlier, but a sample far out
+    along the curve's continuation would drag the end out to it if it were kept."""
+    t = np.clip(foot_parameters_extended(curve, xy), -margin, 1.0 + margin)
+    foot = curve.points(t)
+    return np.hypot(*(foot - xy).T), foot
+
+
+def _merged(result, xy, keep):
+    """``result`` (a fit of xy[keep]) as the result for every sample: foot points of all,
+    the samples left out as ``outliers``; distances and R4 stay those of the kept ones."""
+    _, foot = distances(result.elastica, xy)
+    foot[keep] = result.points
+    return dataclasses.replace(result, points=foot,
+                               outliers=tuple(int(i) for i in np.flatnonzero(~keep)))
+
+
+def rejecting_outliers(fit_fn):
+    """Decorator of ``fit``: the fit with gross outliers left out (see module doc)."""
+    @functools.wraps(fit_fn)
+    def wrapper(points, **options):
+        if guard.outermost_entry() != "fit":   # e.g. a span fit of the piecewise search
+            return fit_fn(points, **options)
+        xy = clean_points(points)
+        held = bool(options.get("fix_endpoints"))
+        out = suspects(xy)
+        if held:
+            out[[0, -1]] = False
+        keep = ~out
+        for round_ in range(ROUNDS):
+            result = fit_fn(xy[keep], **options)
+            d = np.zeros(len(xy))
+            if not keep.all():
+                d = distances(result.elastica, xy, REACH / (len(xy) - 1.0))[0]
+            # the kept samples' own distances are the fit's (exact foot points)
+            d[keep] = np.hypot(*(result.points - xy[keep]).T)
+            found = rule(d, result.length, held)
+            if np.array_equal(found, ~keep) or round_ == ROUNDS - 1:
+                break       # (after ROUNDS fits, the samples left out of the last one)
+            keep = ~found
+        free = not (options.get("fix_endpoints") or options.get("fix_tangents"))
+        result = with_noisy_ends(result, xy[keep], free)
+        if keep.all():
+            return result
+        return _merged(result, xy, keep)
+    return wrapper
