@@ -12,9 +12,11 @@ samples kept, and the samples left out can be named):
   (x_{i−j} + x_{i+j})/2, j = 1…``PAIRS`` (one-sided extrapolations at the
   ends); a midpoint is off a smooth curve by only j²h²κ/2, and the median
   ignores pairs spoiled by another outlier.  A *suspect* is a sample
-  farther from it than ``GROSS`` times the median of these distances and
-  than ``SPAN`` times the sample spacing (clean curves are never that far
-  off: it would take a turning of ~0.3 rad per sample).
+  farther from it, normal to the curve, than ``GROSS`` times the median of
+  these distances and than ``SPAN`` times the sample spacing (clean curves
+  are never that far off: it would take a turning of ~0.3 rad per sample),
+  or farther along the curve than that and ``ALONG`` median chords of its
+  pairs (uneven spacing moves a clean sample along by half a chord at most).
 * *Rule on the fit* (the outliers reported): the distance d_i of each
   sample to the fitted curve is compared with σ_r = 1.4826·median(d) (the
   noise level, the outliers barely move a median); sample i is an outlier
@@ -50,12 +52,14 @@ PAIRS = 5
 GROSS = 6.0
 #: ... and than SPAN × the sample spacing
 SPAN = 4.0
+#: ... or farther along the curve than ALONG × the median chord of its pairs
+ALONG = 2.0
 #: the rule on the fit: distances beyond CUT × σ_r, isolated among NEAR neighbours a side
 CUT = 5.0
 NEAR = 10
 #: distances below this fraction of the length are round-off, never outliers
 ROUND_OFF = 1e-9
-#: how far (in sample spacings) past its ends the fitted curve is continued for the rule
+#: how far (in gaps between the fitted samples) past its ends the curve is continued for the rule
 REACH = 3.0
 #: fits at most, the ordinary one included
 ROUNDS = 4
@@ -85,22 +89,30 @@ def _predictions(xy):
 def suspects(xy):
     """Boolean mask of the pre-screen's suspects (all False for fewer than MIN_SAMPLES).
 
-    Only the part of a sample's offset normal to the curve counts: unevenly spaced
-    samples are off their neighbours' midpoints *along* the curve by half the
-    difference of the spacings, which says nothing about outliers.
+    The offset from the prediction is split along and across the local chord
+    direction.  Across, it is judged as in the module doc.  Along, unevenly
+    spaced samples are off their neighbours' midpoints by up to half a chord,
+    so that part only counts beyond ``ALONG`` times the median chord (an
+    outlier thrown along the tangent line lies far from a bending curve).
     """
     n = len(xy)
     if n < MIN_SAMPLES:
         return np.zeros(n, dtype=bool)
     pred, chords = _predictions(xy)
-    unit = chords / np.maximum(np.hypot(chords[..., 0], chords[..., 1]), 1e-300)[..., None]
+    length = np.hypot(chords[..., 0], chords[..., 1])
+    unit = chords / np.maximum(length, 1e-300)[..., None]
     # the median direction: a pair spoiled by an outlier does not turn it
     direction = np.median(unit, axis=1)
     direction /= np.maximum(np.hypot(direction[:, 0], direction[:, 1]), 1e-300)[:, None]
     off = xy - np.median(pred, axis=1)
-    e = np.abs(direction[:, 0] * off[:, 1] - direction[:, 1] * off[:, 0])
-    spacing = noise_level(xy).spacing
-    return (e > GROSS * np.median(e)) & (e > SPAN * spacing)
+    across = np.abs(direction[:, 0] * off[:, 1] - direction[:, 1] * off[:, 0])
+    along = np.abs(direction[:, 0] * off[:, 0] + direction[:, 1] * off[:, 1])
+    floor = np.maximum(GROSS * np.median(across), SPAN * noise_level(xy).spacing)
+    # (along: only where every prediction is a midpoint; an end's extrapolations are not
+    # bounded by half a chord)
+    inner = np.zeros(n, dtype=bool)
+    inner[PAIRS:n - PAIRS] = True
+    return (across > floor) | (inner & (along > np.maximum(floor, ALONG * np.median(length, axis=1))))
 
 
 def rule(d, length, held_ends):
@@ -120,13 +132,18 @@ def rule(d, length, held_ends):
     return out
 
 
-def distances(curve, xy, margin=0.0):
-    """(distance, foot point) of every sample on ``curve`` continued ``margin`` beyond each end
-    (in t).  The rule uses ``REACH`` sample spacings: an end sample left out lies past the end
-    of the fit by about one spacing, which does not make it an outlier, but a sample far out
+def distances(curve, xy, keep=None):
+    """(distance, foot point) of every sample on the segment t in [0, 1] of ``curve``, or, with
+    ``keep`` (the samples fitted), on the curve continued past each end by ``REACH`` times the
+    widest gap between the fitted samples' feet: an end sample left out lies past the end
+    of the fit by about one gap, which does not make it an outlier, but a sample far out
     along the curve's continuation would drag the end out to it if it were kept."""
-    t = np.clip(foot_parameters_extended(curve, xy), -margin, 1.0 + margin)
-    foot = curve.points(t)
+    t = foot_parameters_extended(curve, xy)
+    margin = 0.0
+    if keep is not None:
+        gaps = np.diff(np.sort(t[keep]))
+        margin = REACH * max(float(gaps.max()) if len(gaps) else 0.0, 1.0 / (len(xy) - 1.0))
+    foot = curve.points(np.clip(t, -margin, 1.0 + margin))
     return np.hypot(*(foot - xy).T), foot
 
 
@@ -155,7 +172,7 @@ def rejecting_outliers(fit_fn):
             result = fit_fn(xy[keep], **options)
             d = np.zeros(len(xy))
             if not keep.all():
-                d = distances(result.elastica, xy, REACH / (len(xy) - 1.0))[0]
+                d = distances(result.elastica, xy, keep)[0]
             # the kept samples' own distances are the fit's (exact foot points)
             d[keep] = np.hypot(*(result.points - xy[keep]).T)
             found = rule(d, result.length, held)
