@@ -17,7 +17,9 @@ slopes and curvature).  The fit then pairs the *original* samples with this
 geometry: only the parameterization, the weights and the start are taken
 from the bins.  Clean samples have ρ ≈ hκ/2 (their turning per sample,
 below 0.15 on 20 samples of every example Bézier), so below ``SWITCH`` = 1
-nothing changes for them, bit for bit.
+nothing changes for them, bit for bit.  Samples fewer than 2·``MIN_BINS``
+are never binned.  The warm refit's chord geometry
+(:func:`~.sampled_geometry.chord_geometry`) is not changed.
 """
 
 import numpy as np
