@@ -16,6 +16,15 @@ weights of the fit, :func:`~.sampled_geometry.estimate_geometry`).  It runs
 only for free ends (held tangents belong to the ends as fitted) and only
 when the noise dominates the spacing (ρ > :data:`.noisy_geometry.SWITCH`),
 so clean samples are untouched.
+
+Held tangents that the caller does not give are estimated from the sample;
+on noise-dominated samples the bin-mean geometry's end tangents are off by
+0.1–0.45 rad (measured on the cases of tests/engine/scan_cases.py at 1 and 2 %
+of L), those of a free fit with re-placed ends by ≤ 0.15 rad (one case in 12
+worse), and the held-tangent fit is that much better (1,000 samples, σ = 1 %,
+k = 1.02: RMS 1.52× the truth's with the geometry's tangents, 1.00× with the
+free fit's).  So there the tangents are taken from a free fit
+(:func:`noisy_tangents`), at the cost of a second fit.
 """
 
 import dataclasses
@@ -85,3 +94,21 @@ def with_noisy_ends(result, xy, free):
         result, elastica=new, points=pts, objective=F, R4=r4(F, L),
         max_distance=float(d_new.max()), rms_distance=float(np.sqrt(2.0 * F / L)),
         message=result.message + "; ends re-placed from the end samples' feet (noisy input)")
+
+
+def end_tangents(curve):
+    """(start, end) tangent angles of ``curve``: the start in (−π, π], the turning kept."""
+    th = curve.tangent_angle(np.array([0.0, 1.0]))
+    start = float(np.angle(np.exp(1j * th[0])))
+    return start, start + float(th[1] - th[0])
+
+
+def noisy_tangents(fit_fn, xy, options):
+    """``options`` of a fit of xy, with ``tangents`` from a free fit when tangents are to be
+    held, none are given and the noise dominates the spacing (see module doc)."""
+    if not options.get("fix_tangents") or options.get("tangents") is not None \
+            or noise_level(xy).ratio <= SWITCH:
+        return options
+    free = fit_fn(xy, **dict(options, fix_endpoints=False, fix_tangents=False, tangents=None))
+    free = with_noisy_ends(free, xy, True)
+    return dict(options, tangents=end_tangents(free.elastica))

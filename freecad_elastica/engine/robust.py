@@ -31,7 +31,8 @@ samples kept, and the samples left out can be named):
   bit for bit.  Held end samples are never outliers (they are conditions).
 
 The same wrapper re-places the ends of a free fit to noise-dominated
-samples (:mod:`.extent`).  Only a call of ``fit`` from outside the engine (or through ``fit_many``)
+samples, and takes the held tangents of such samples from a free fit
+(:mod:`.extent`).  Only a call of ``fit`` from outside the engine (or through ``fit_many``)
 rejects outliers: the piecewise search's span fits keep every sample, its
 tolerance is a promise about all of them.
 """
@@ -42,7 +43,7 @@ import functools
 import numpy as np
 
 from . import guard
-from .extent import foot_parameters_extended, with_noisy_ends
+from .extent import foot_parameters_extended, noisy_tangents, with_noisy_ends
 from .inputs import clean_points
 from .noise_level import noise_level
 
@@ -169,7 +170,7 @@ def rejecting_outliers(fit_fn):
             out[[0, -1]] = False
         keep = ~out
         for round_ in range(ROUNDS):
-            result = fit_fn(xy[keep], **options)
+            result = fit_fn(xy[keep], **noisy_tangents(fit_fn, xy[keep], options))
             d = np.zeros(len(xy))
             if not keep.all():
                 d = distances(result.elastica, xy, keep)[0]

@@ -97,3 +97,14 @@ def test_held_ends_are_never_outliers():
     result = fit(pts, fix_endpoints=True)
     assert 0 not in result.outliers
     assert np.allclose(result.elastica.points(np.array([0.0]))[0], pts[0], atol=1e-9 * truth.length)
+
+
+@pytest.mark.parametrize("name", ["near 1, k=1.02", "non-inflectional k=1.3"])
+def test_held_tangents_of_a_noisy_scan_come_from_a_free_fit(name):
+    """Estimated from the bin-mean geometry the end tangents are off by up to 0.4 rad at
+    σ = 1 % L (1,000 samples, k = 1.02: RMS 1.52× the truth's); from a free fit the held-
+    tangent fit is as close to the samples as the truth."""
+    truth, pts, planted = scan(name, 1000, 1e-2, outliers=True)
+    j = judge(fit(pts, fix_tangents=True), truth, pts, planted)
+    assert j["ratio"] <= RATIO, j
+    assert j["missed"] == 0, j
