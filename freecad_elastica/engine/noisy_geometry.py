@@ -17,7 +17,11 @@ slopes and curvature).  The fit then pairs the *original* samples with this
 geometry: only the parameterization, the weights and the start are taken
 from the bins.  Clean samples have ρ ≈ hκ/2 (their turning per sample,
 below 0.15 on 20 samples of every example Bézier), so below ``SWITCH`` = 1
-nothing changes for them, bit for bit.  Samples fewer than 2·``MIN_BINS``
+nothing changes for them, bit for bit.  A clean curve sampled too sparsely
+for its bends (~0.4 rad per sample) can reach ρ > 1 too, but there the
+"noise" is curvature, which binning does not average out: the bin means'
+ρ grows like b instead of falling like b^(−3/2), so binning is refused
+unless it brings ρ below ρ/√b.  Samples fewer than 2·``MIN_BINS``
 are never binned.  The warm refit's chord geometry
 (:func:`~.sampled_geometry.chord_geometry`) is not changed.
 """
@@ -73,6 +77,8 @@ def binned_geometry(xy, estimate, geometry_type):
     if b <= 1:
         return None
     means, centres = bin_means(xy, b)
+    if noise_level(means).ratio > level.ratio / np.sqrt(b):
+        return None
     g = estimate(means)
     index = np.arange(len(xy), dtype=float)
     s = _extrapolated(index, centres, g.s)

@@ -9,9 +9,11 @@ samples kept, and the samples left out can be named):
 * *Pre-screen* (before any fit, so that the outliers cannot spoil the
   geometry estimate and the start): each sample is compared with the
   coordinate-wise median of the midpoints of its neighbour pairs
-  (x_{i−j} + x_{i+j})/2, j = 1…``PAIRS`` (one-sided extrapolations at the
-  ends); a midpoint is off a smooth curve by only j²h²κ/2, and the median
-  ignores pairs spoiled by another outlier.  A *suspect* is a sample
+  (x_{i−j} + x_{i+j})/2, j in ``SPANS`` (one-sided extrapolations at the
+  ends); a midpoint is off a smooth curve by only j²h²κ/2 (the median is
+  about the j = 5 one on a clean curve), and the median ignores pairs
+  spoiled by other outliers, even by a burst of up to ~8 consecutive ones
+  (the spans grow like Fibonacci numbers so that most pairs reach past it).  A *suspect* is a sample
   farther from it, normal to the curve, than ``GROSS`` times the median of
   these distances and than ``SPAN`` times the sample spacing (clean curves
   are never that far off: it would take a turning of ~0.3 rad per sample),
@@ -25,7 +27,10 @@ samples kept, and the samples left out can be named):
   smooth misfit of a curve that is no elastica is not one) and
   d_i > ``ROUND_OFF``·L.  Under Gaussian noise P(d > 5σ) ≈ 6e-7 per sample.
 * The fit is repeated on the samples kept until the outliers of the rule
-  are the samples left out (at most ``ROUNDS`` fits).  When the
+  are the samples left out (at most ``ROUNDS`` fits); a round whose σ_r
+  exceeds ``WORSE`` times the previous one's is undone (the samples it took
+  back spoiled the fit of the others: a burst of outliers may lie near
+  another part of the curve, yet break the order of the sample).  When the
   pre-screen finds nothing and the rule finds nothing in the ordinary fit,
   that fit is returned untouched, so clean input gives the same answer
   bit for bit.  Held end samples are never outliers (they are conditions).
@@ -47,8 +52,9 @@ from .extent import foot_parameters_extended, noisy_tangents, with_noisy_ends
 from .inputs import clean_points
 from .noise_level import noise_level
 
-#: neighbour pairs whose midpoints predict a sample in the pre-screen
-PAIRS = 5
+#: index distances of the neighbour pairs whose midpoints predict a sample in the pre-screen
+#: (those up to a quarter of the samples are used)
+SPANS = (1, 2, 3, 5, 8, 13, 21)
 #: a suspect is farther from its prediction than GROSS × the median such distance ...
 GROSS = 6.0
 #: ... and than SPAN × the sample spacing
@@ -62,19 +68,21 @@ NEAR = 10
 ROUND_OFF = 1e-9
 #: how far (in gaps between the fitted samples) past its ends the curve is continued for the rule
 REACH = 3.0
+#: a round whose σ_r exceeds WORSE × the previous one's is undone
+WORSE = 1.1
 #: fits at most, the ordinary one included
 ROUNDS = 4
 #: fewest samples on which outliers are looked for
 MIN_SAMPLES = 20
 
 
-def _predictions(xy):
-    """(n, PAIRS, 2) predictions of each sample from its neighbours, and (n, PAIRS, 2) chords
-    x_{i+j} − x_{i−j} along the curve there (see module doc)."""
+def _predictions(xy, spans):
+    """(n, len(spans), 2) predictions of each sample from its neighbours, and the chords
+    x_{i+j} − x_{i−j} along the curve there, (n, len(spans), 2) (see module doc)."""
     n = len(xy)
-    pred, chords = np.empty((n, PAIRS, 2)), np.empty((n, PAIRS, 2))
+    pred, chords = np.empty((n, len(spans), 2)), np.empty((n, len(spans), 2))
     i = np.arange(n)
-    for j in range(1, PAIRS + 1):
+    for c, j in enumerate(spans):
         lo, hi = i - j, i + j
         a, b = xy[np.clip(lo, 0, n - 1)], xy[np.clip(hi, 0, n - 1)]
         # near an end: linear extrapolation 2x_{i±j} − x_{i±2j} from the side that has room
@@ -82,8 +90,8 @@ def _predictions(xy):
         b1, b2 = xy[np.clip(i - j, 0, n - 1)], xy[np.clip(i - 2 * j, 0, n - 1)]
         start, end = (lo < 0)[:, None], (hi >= n)[:, None]
         one_sided = np.where(start, 2 * f1 - f2, 2 * b1 - b2)
-        pred[:, j - 1] = np.where(start | end, one_sided, 0.5 * (a + b))
-        chords[:, j - 1] = np.where(start, f2 - f1, np.where(end, b1 - b2, b - a))
+        pred[:, c] = np.where(start | end, one_sided, 0.5 * (a + b))
+        chords[:, c] = np.where(start, f2 - f1, np.where(end, b1 - b2, b - a))
     return pred, chords
 
 
@@ -99,7 +107,8 @@ def suspects(xy):
     n = len(xy)
     if n < MIN_SAMPLES:
         return np.zeros(n, dtype=bool)
-    pred, chords = _predictions(xy)
+    spans = [j for j in SPANS if 4 * j <= n]
+    pred, chords = _predictions(xy, spans)
     length = np.hypot(chords[..., 0], chords[..., 1])
     unit = chords / np.maximum(length, 1e-300)[..., None]
     # the median direction: a pair spoiled by an outlier does not turn it
@@ -109,11 +118,12 @@ def suspects(xy):
     across = np.abs(direction[:, 0] * off[:, 1] - direction[:, 1] * off[:, 0])
     along = np.abs(direction[:, 0] * off[:, 0] + direction[:, 1] * off[:, 1])
     floor = np.maximum(GROSS * np.median(across), SPAN * noise_level(xy).spacing)
-    # (along: only where every prediction is a midpoint; an end's extrapolations are not
-    # bounded by half a chord)
-    inner = np.zeros(n, dtype=bool)
-    inner[PAIRS:n - PAIRS] = True
-    return (across > floor) | (inner & (along > np.maximum(floor, ALONG * np.median(length, axis=1))))
+    # along: where a prediction is an end's extrapolation 2x_{i+j} − x_{i+2j}, it is off by up
+    # to a whole chord, not half of one: twice the allowance there
+    allowance = ALONG * np.median(length, axis=1)
+    i = np.arange(n)
+    allowance[(i < spans[-1]) | (i >= n - spans[-1])] *= 2.0
+    return (across > floor) | (along > np.maximum(floor, allowance))
 
 
 def rule(d, length, held_ends):
@@ -169,6 +179,7 @@ def rejecting_outliers(fit_fn):
         if held:
             out[[0, -1]] = False
         keep = ~out
+        best = None                      # (σ_r, result, keep) of the closest fit so far
         for round_ in range(ROUNDS):
             result = fit_fn(xy[keep], **noisy_tangents(fit_fn, xy[keep], options))
             d = np.zeros(len(xy))
@@ -176,6 +187,13 @@ def rejecting_outliers(fit_fn):
                 d = distances(result.elastica, xy, keep)[0]
             # the kept samples' own distances are the fit's (exact foot points)
             d[keep] = np.hypot(*(result.points - xy[keep]).T)
+            sigma = 1.4826 * float(np.median(d))
+            if best is not None and sigma > WORSE * best[0] + ROUND_OFF * result.length:
+                # samples taken back spoiled the fit of the others (a burst near another part
+                # of the curve is close to it, yet breaks the order): the previous fit stands
+                _, result, keep = best
+                break
+            best = (sigma, result, keep)
             found = rule(d, result.length, held)
             if np.array_equal(found, ~keep) or round_ == ROUNDS - 1:
                 break       # (after ROUNDS fits, the samples left out of the last one)

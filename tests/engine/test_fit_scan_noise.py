@@ -16,9 +16,10 @@ from freecad_elastica.engine.examples import bezier_points, example_names
 from freecad_elastica.engine.noise_level import noise_level
 from freecad_elastica.engine.noisy_geometry import SWITCH
 from freecad_elastica.engine.results import FitResult
-from freecad_elastica.engine.sampled_geometry import estimate_geometry
+from freecad_elastica.engine.noisy_geometry import binned_geometry
+from freecad_elastica.engine.sampled_geometry import SampledGeometry, _local_geometry, estimate_geometry
 
-from .scan_cases import SIGMAS, TRUTHS, judge, scan
+from .scan_cases import SIGMAS, TRUTHS, distances, judge, scan
 
 RATIO = 1.05
 
@@ -108,3 +109,28 @@ def test_held_tangents_of_a_noisy_scan_come_from_a_free_fit(name):
     j = judge(fit(pts, fix_tangents=True), truth, pts, planted)
     assert j["ratio"] <= RATIO, j
     assert j["missed"] == 0, j
+
+
+@pytest.mark.parametrize("name", ["inflectional k=0.7", "non-inflectional k=1.3"])
+def test_a_burst_of_outliers(name):
+    """Eight consecutive samples 0.3·L off (a glint on a scan).  On the inflectional curve
+    the burst lands near another lobe: two of its samples are not far from the curve, but
+    taking them back breaks the order of the sample, and that round is undone."""
+    truth, pts, _ = scan(name, 1000, 1e-2)
+    burst = np.arange(500, 508)
+    pts[burst] += 0.3 * truth.length * np.array([0.6, 0.8])
+    result = fit(pts)
+    j = judge(result, truth, pts, burst)
+    assert j["ratio"] <= RATIO, j
+    assert j["false"] == 0, j
+    far = burst[distances(truth, pts[burst]) > 0.1 * truth.length]
+    assert set(far) <= set(result.outliers)
+
+
+def test_sparse_clean_bends_are_not_taken_for_noise():
+    """A clean k = 5 elastica at 48 samples turns ~0.4 rad per sample: its three-point
+    residuals look like noise above the spacing (ρ > 1), but binning would not average them
+    out, and it is refused."""
+    pts = Elastica(5.0, -2.24, 3.19, 0.9, -0.03).points(np.linspace(0.0, 1.0, 48))
+    assert noise_level(pts).ratio > SWITCH
+    assert binned_geometry(pts, _local_geometry, SampledGeometry) is None
