@@ -9,14 +9,16 @@ samples kept, and the samples left out can be named):
 * *Pre-screen* (before any fit, so that the outliers cannot spoil the
   geometry estimate and the start): each sample is compared with the
   coordinate-wise median of the midpoints of its neighbour pairs
-  (x_{i−j} + x_{i+j})/2, j in ``SPANS`` (one-sided extrapolations at the
-  ends); a midpoint is off a smooth curve by only j²h²κ/2 (the median is
-  about the j = 5 one on a clean curve), and the median ignores pairs
-  spoiled by other outliers, even by a burst of up to ~8 consecutive ones
-  (the spans grow like Fibonacci numbers so that most pairs reach past it).  A *suspect* is a sample
+  (x_{i−j} + x_{i+j})/2, j in ``SPANS`` (pairs with both members; the
+  ``EDGE`` end samples by extrapolation, with a wider allowance); a midpoint is off a smooth
+  curve by only j²h²κ/2 (the median is about the j = 5 one on a clean
+  curve), and the median ignores pairs spoiled by other outliers, even by
+  a burst of up to ~8 consecutive ones (the spans grow like Fibonacci
+  numbers so that most pairs reach past it).  A *suspect* is a sample
   farther from it, normal to the curve, than ``GROSS`` times the median of
-  these distances and than ``SPAN`` times the sample spacing (clean curves
-  are never that far off: it would take a turning of ~0.3 rad per sample),
+  these distances, than ``SPAN`` times the sample spacing and than ``HALF``
+  its pairs' median chord (clean curves are never that far off: it would
+  take a turning of ~0.3 rad per sample, or 4 rad along a chord),
   or farther along the curve than that and ``ALONG`` median chords of its
   pairs (uneven spacing moves a clean sample along by half a chord at most).
 * *Rule on the fit* (the outliers reported): the distance d_i of each
@@ -59,8 +61,11 @@ SPANS = (1, 2, 3, 5, 8, 13, 21)
 GROSS = 6.0
 #: ... and than SPAN × the sample spacing
 SPAN = 4.0
-#: ... or farther along the curve than ALONG × the median chord of its pairs
-ALONG = 2.0
+#: ... and than HALF × the median chord of its pairs; or farther along than ALONG × that chord
+HALF, ALONG = 0.5, 2.0
+#: samples at each end that have no pair of neighbours around them, judged by extrapolation
+#: with an allowance of EDGE_CHORDS chords
+EDGE, EDGE_CHORDS = 3, 8.0
 #: the rule on the fit: distances beyond CUT × σ_r, isolated among NEAR neighbours a side
 CUT = 5.0
 NEAR = 10
@@ -77,22 +82,14 @@ MIN_SAMPLES = 20
 
 
 def _predictions(xy, spans):
-    """(n, len(spans), 2) predictions of each sample from its neighbours, and the chords
-    x_{i+j} − x_{i−j} along the curve there, (n, len(spans), 2) (see module doc)."""
+    """(n, len(spans), 2) midpoints (x_{i−j} + x_{i+j})/2 and chords x_{i+j} − x_{i−j}, and
+    (n, len(spans)) whether both x_{i±j} exist (see module doc)."""
     n = len(xy)
-    pred, chords = np.empty((n, len(spans), 2)), np.empty((n, len(spans), 2))
     i = np.arange(n)
-    for c, j in enumerate(spans):
-        lo, hi = i - j, i + j
-        a, b = xy[np.clip(lo, 0, n - 1)], xy[np.clip(hi, 0, n - 1)]
-        # near an end: linear extrapolation 2x_{i±j} − x_{i±2j} from the side that has room
-        f1, f2 = xy[np.clip(i + j, 0, n - 1)], xy[np.clip(i + 2 * j, 0, n - 1)]
-        b1, b2 = xy[np.clip(i - j, 0, n - 1)], xy[np.clip(i - 2 * j, 0, n - 1)]
-        start, end = (lo < 0)[:, None], (hi >= n)[:, None]
-        one_sided = np.where(start, 2 * f1 - f2, 2 * b1 - b2)
-        pred[:, c] = np.where(start | end, one_sided, 0.5 * (a + b))
-        chords[:, c] = np.where(start, f2 - f1, np.where(end, b1 - b2, b - a))
-    return pred, chords
+    lo = np.clip(i[:, None] - np.asarray(spans), 0, n - 1)
+    hi = np.clip(i[:, None] + np.asarray(spans), 0, n - 1)
+    both = (i[:, None] - np.asarray(spans) >= 0) & (i[:, None] + np.asarray(spans) < n)
+    return 0.5 * (xy[lo] + xy[hi]), xy[hi] - xy[lo], both
 
 
 def suspects(xy):
@@ -103,27 +100,60 @@ def suspects(xy):
     spaced samples are off their neighbours' midpoints by up to half a chord,
     so that part only counts beyond ``ALONG`` times the median chord (an
     outlier thrown along the tangent line lies far from a bending curve).
+    Only pairs with both members count; the ``EDGE`` first and last samples are
+    judged by :func:`_edge_suspects` (an extrapolation to an end of an unevenly
+    spaced sample is off by far more than a midpoint).
     """
     n = len(xy)
+    out = np.zeros(n, dtype=bool)
     if n < MIN_SAMPLES:
-        return np.zeros(n, dtype=bool)
+        return out
     spans = [j for j in SPANS if 4 * j <= n]
-    pred, chords = _predictions(xy, spans)
+    mid, chords, both = _predictions(xy, spans)
+    nan = np.where(both, 1.0, np.nan)[..., None]
+    mid, chords = mid * nan, chords * nan
     length = np.hypot(chords[..., 0], chords[..., 1])
     unit = chords / np.maximum(length, 1e-300)[..., None]
-    # the median direction: a pair spoiled by an outlier does not turn it
-    direction = np.median(unit, axis=1)
+    inner = slice(EDGE, n - EDGE)
+    # the median direction and prediction: pairs spoiled by outliers do not count
+    direction = np.nanmedian(unit[inner], axis=1)
     direction /= np.maximum(np.hypot(direction[:, 0], direction[:, 1]), 1e-300)[:, None]
-    off = xy - np.median(pred, axis=1)
+    off = xy[inner] - np.nanmedian(mid[inner], axis=1)
     across = np.abs(direction[:, 0] * off[:, 1] - direction[:, 1] * off[:, 0])
     along = np.abs(direction[:, 0] * off[:, 0] + direction[:, 1] * off[:, 1])
-    floor = np.maximum(GROSS * np.median(across), SPAN * noise_level(xy).spacing)
-    # along: where a prediction is an end's extrapolation 2x_{i+j} − x_{i+2j}, it is off by up
-    # to a whole chord, not half of one: twice the allowance there
-    allowance = ALONG * np.median(length, axis=1)
-    i = np.arange(n)
-    allowance[(i < spans[-1]) | (i >= n - spans[-1])] *= 2.0
-    return (across > floor) | (along > np.maximum(floor, allowance))
+    chord = np.nanmedian(length[inner], axis=1)
+    # across: a midpoint is off a clean curve by ≤ chord²κ/8, below HALF a chord unless the
+    # chord turns by more than 4 rad
+    floor = np.maximum(np.maximum(GROSS * np.median(across), SPAN * noise_level(xy).spacing),
+                       HALF * chord)
+    out[inner] = (across > floor) | (along > np.maximum(floor, ALONG * chord))
+    # within the widest span of an end fewer pairs have both members (fewer to outvote a
+    # neighbouring outlier): there the extrapolations from inside judge too
+    m = min(spans[-1], n // 4)
+    low = float(np.min(floor)) if len(floor) else 0.0
+    out[:m] |= _edge_suspects(xy, spans, low, m)
+    out[n - m:] |= _edge_suspects(xy[::-1], spans, low, m)[::-1]
+    return out
+
+
+def _edge_suspects(xy, spans, floor, m):
+    """Suspects among the m first samples: predicted by 2x_{i+j} − x_{i+2j}, which on an
+    unevenly spaced clean sample errs by up to 6 chords x_{i+2j} − x_{i+j} (measured: the
+    example Béziers at 30–200 samples, spacing even, random, t² and t^0.5; worst
+    two-inflections at t^0.5), so the offset counts beyond ``EDGE_CHORDS`` of them."""
+    i = np.arange(m)[:, None]
+    j = np.asarray([s for s in spans if m + 2 * s <= len(xy)])
+    a, b = xy[i + j], xy[i + 2 * j]
+    pred = np.median(2 * a - b, axis=1)
+    chords = a - b
+    length = np.hypot(chords[..., 0], chords[..., 1])
+    direction = np.median(chords / np.maximum(length, 1e-300)[..., None], axis=1)
+    direction /= np.maximum(np.hypot(direction[:, 0], direction[:, 1]), 1e-300)[:, None]
+    off = xy[:m] - pred
+    across = np.abs(direction[:, 0] * off[:, 1] - direction[:, 1] * off[:, 0])
+    along = np.abs(direction[:, 0] * off[:, 0] + direction[:, 1] * off[:, 1])
+    limit = np.maximum(floor, EDGE_CHORDS * np.median(length, axis=1))
+    return (across > limit) | (along > limit)
 
 
 def rule(d, length, held_ends):

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from freecad_elastica.engine import Elastica, fit, robust
-from freecad_elastica.engine.examples import bezier_points, example_names
+from freecad_elastica.engine.examples import BEZIERS, bezier, bezier_points, example_names
 from freecad_elastica.engine.noise_level import noise_level
 from freecad_elastica.engine.noisy_geometry import SWITCH
 from freecad_elastica.engine.results import FitResult
@@ -67,6 +67,9 @@ def _clean_samples():
     for name in example_names():
         for n in (20, 200):
             yield bezier_points(name, n)
+        for n in (30, 100):
+            for t in (np.linspace(0.0, 1.0, n) ** 2, np.linspace(0.0, 1.0, n) ** 0.5):
+                yield bezier(BEZIERS[name], t)    # spacing 10-20x sparser at one end
     rng = np.random.default_rng(5)
     for k in (0.3, 0.99, 1.01, 3.0):
         el = Elastica(k, float(rng.uniform(-1, 1)), float(rng.uniform(0.5, 3)), 10.0, 0.3)
