@@ -39,9 +39,11 @@ samples kept, and the samples left out can be named):
 
 The same wrapper re-places the ends of a free fit to noise-dominated
 samples, and takes the held tangents of such samples from a free fit
-(:mod:`.extent`).  Only a call of ``fit`` from outside the engine (or through ``fit_many``)
-rejects outliers: the piecewise search's span fits keep every sample, its
-tolerance is a promise about all of them.
+(:mod:`.extent`).  Only a call of ``fit`` from outside the engine (or
+through ``fit_many``) rejects outliers: the piecewise search's span fits
+keep every sample, its tolerance is a promise about all of them.  A
+sample of which half or more would be outliers is fitted whole (it is no
+curve with a few bad samples).
 """
 
 import dataclasses
@@ -197,6 +199,11 @@ def _merged(result, xy, keep):
                                outliers=tuple(int(i) for i in np.flatnonzero(~keep)))
 
 
+def _enough(keep):
+    """``keep``, or every sample when it keeps half of them or fewer."""
+    return keep if 2 * int(keep.sum()) > len(keep) else np.ones(len(keep), dtype=bool)
+
+
 def rejecting_outliers(fit_fn):
     """Decorator of ``fit``: the fit with gross outliers left out (see module doc)."""
     @functools.wraps(fit_fn)
@@ -208,7 +215,7 @@ def rejecting_outliers(fit_fn):
         out = suspects(xy)
         if held:
             out[[0, -1]] = False
-        keep = ~out
+        keep = _enough(~out)
         best = None                      # (σ_r, result, keep) of the closest fit so far
         for round_ in range(ROUNDS):
             result = fit_fn(xy[keep], **noisy_tangents(fit_fn, xy[keep], options))
@@ -227,7 +234,7 @@ def rejecting_outliers(fit_fn):
             found = rule(d, result.length, held)
             if np.array_equal(found, ~keep) or round_ == ROUNDS - 1:
                 break       # (after ROUNDS fits, the samples left out of the last one)
-            keep = ~found
+            keep = _enough(~found)
         free = not (options.get("fix_endpoints") or options.get("fix_tangents"))
         result = with_noisy_ends(result, xy[keep], free)
         if keep.all():
