@@ -4,6 +4,10 @@ Pipeline:
 
 1. Validate; decide open or closed; move and scale the input to unit
    length (every distance below is relative, tolerances included).
+   Input the search cannot meet is refused here (``bounds``): samples
+   that scatter more than the tolerance (``scatter``), a ``max_length``
+   shorter than any piece can be; steps 3-6 share a fit budget
+   proportional to ``max_segments`` (``bounds.Budget``).
 2. Input tangent angles at every sample (local cubic fits, periodic for a
    closed curve); a working sample of at most ``WORK_POINTS`` points, even
    in arc length, for the segmentation search.
@@ -62,7 +66,7 @@ from ..errors import ElasticaError
 from ..guard import public
 from ..inputs import (chord_arclength, clean_points, flag, is_closed, one_of, optional_callable,
                       optional_flag, optional_positive, positive, whole_in)
-from . import blade, refine, segmentation, transitions
+from . import blade, bounds, refine, scatter, segmentation, transitions
 from .geometry import local_frame
 from .joint_fit import Ends
 from .result import assemble
@@ -126,7 +130,11 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     input are held; G0 holds the points only.  Bounds: ``max_segments`` at most
     ``MAX_SEGMENTS`` (200); a ``max_length`` needing more pieces than ``max_segments``,
     and a tolerance below ``MIN_RELATIVE_TOLERANCE`` (1e-9) of the length, are refused
-    at once.  Blade limits (each optional, reported per piece):
+    at once; so are samples that scatter more than the tolerance and a ``max_length``
+    shorter than any piece of the working sample can be (``bounds``).  The search
+    makes at most a budget of fits proportional to ``max_segments``; when it is spent
+    the best chain so far is returned (its message says so), or, with none, an
+    ``ElasticaError`` says the tolerance could not be met within ``max_segments``.  Blade limits (each optional, reported per piece):
     ``no_inflection``, ``max_curvature`` (1 / minimum bend radius),
     ``max_length``.  ``compare_bisection`` reports the piece count of §5's
     plain bisection as ``bisection_segments``: split at arc-length middles
@@ -198,6 +206,10 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     limits_n = limits.scaled(L)
 
     work = _working_indices(s, closed, WORK_POINTS)
+    # what the samples cannot support is refused before any fit (``bounds``, ``scatter``)
+    scatter.check(arr, tol, closed)
+    bounds.check_max_length(P[work], tol_n, closed, limits_n.max_length, scale=L, index=work)
+    budget = bounds.Budget(max_segments)
     before = np.array([local_frame(P, s, int(i), closed, side=-1) for i in work])
     after = np.array([local_frame(P, s, int(i), closed, side=1) for i in work])
     angles = (before[:, 0], after[:, 0])
@@ -205,6 +217,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                                      tolerance=tol_n, margin=1.0,
                                      limits=limits_n, single_fit=single_fit)
     fitter.jumps = np.abs(after[:, 1] - before[:, 1])
+    fitter.budget = budget
     last = len(work) - 1
 
     ends = Ends()
@@ -215,7 +228,8 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
         ends = Ends(P[0].copy(), float(angles[1][0]) if hold_angles else None,
                     P[-1].copy(), float(angles[0][-1]) if hold_angles else None)
     task = refine.Task(data_pts=P[:-1] if closed else P, work=work, closed=closed,
-                       continuity=continuity, ends=ends, limits=limits_n, tol=tol_n)
+                       continuity=continuity, ends=ends, limits=limits_n, tol=tol_n,
+                       budget=budget)
 
     def result(found, bisection_count, fits):
         return assemble(found.outcome, found.cands, task.data_pts, found.owner, found.dist,
@@ -232,18 +246,67 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                 res.message = "refitted from the start chain: " + res.message
                 return res
 
+    try:
+        progress = _search(task, fitter, s[work], last, max_segments=max_segments,
+                           compare_bisection=compare_bisection)
+    except bounds.OutOfWork as exc:
+        progress = exc.args[1]
+        if progress.best is None:
+            raise ElasticaError(
+                "tolerance %g could not be met within max_segments = %d pieces: %s before any "
+                "chain was fitted (circles and cubics alone need about %d pieces here); raise "
+                "tolerance or max_segments, or smooth the input"
+                % (tol, max_segments, exc.args[0],
+                   scatter.piece_estimate(P[work], tol_n, closed))) from None
+        progress.stopped = exc.args[0]
+    best = progress.best
+    res = result(best, progress.bisection_count, progress.span_fits)
+    if progress.stopped:
+        res.message = "%s; the best chain so far is kept: %s" % (progress.stopped, res.message)
+    elif best.stalled and not res.converged:
+        res.message = ("splitting stopped: %d splits in a row did not lower the largest "
+                       "deviation (%.3g); %s" % (refine.STALL_ROUNDS, float(np.max(best.dev) * L),
+                                                 res.message))
+    return res
+
+
+class _Progress:
+    """The search so far: kept when the fit budget stops it (``bounds.OutOfWork``)."""
+
+    def __init__(self, fitter):
+        self.best, self.bisection_count, self.judges, self.stopped = None, None, [fitter], None
+        self.fits = None
+
+    @property
+    def span_fits(self):
+        return self.fits if self.fits is not None else sum(j.fits for j in self.judges)
+
+
+def _search(task, fitter, s_work, last, *, max_segments, compare_bisection):
+    """Steps 3-6 of the pipeline: the segmentations, their split loops, the merge pass."""
+    progress = _Progress(fitter)
+    try:
+        _segmentations(task, fitter, s_work, last, progress, max_segments, compare_bisection)
+        progress.fits = sum(j.fits for j in progress.judges)  # the merge pass's not counted
+        progress.best = refine.merge_pass(task, fitter, progress.best)
+    except bounds.OutOfWork as exc:
+        raise bounds.OutOfWork(str(exc), progress) from None
+    return progress
+
+
+def _segmentations(task, fitter, s_work, last, progress, max_segments, compare_bisection):
+    closed, continuity, tol_n, judges = task.closed, task.continuity, task.tol, progress.judges
     # §5's plain bisection (pieces within the full tolerance) is the first
     # segmentation tried, merged and balanced: the search starts from it
-    halves = segmentation.bisect(fitter, s[work], 0, last, max_segments=max_segments)
-    bisection_count, best, judges = None, None, [fitter]
+    halves = segmentation.bisect(fitter, s_work, 0, last, max_segments=max_segments)
     if compare_bisection:
-        bisection_count = len(halves)
+        progress.bisection_count = len(halves)
         if continuity == "G2":
             # held ends make the halves a G1 chain: for G2 the bisection goes on
             # splitting at middles until the G2 joint fit of its pieces is within
             found = refine.split_loop(task, fitter, halves, max_segments, split_all=True)
-            bisection_count = found.pieces
-            best = found if found.pieces <= max_segments else None
+            progress.bisection_count = found.pieces
+            progress.best = found if found.pieces <= max_segments else None
 
     def segmentations():
         yield fitter, halves
@@ -255,6 +318,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                                                min_pieces=2 if closed else 1)
 
     for rung, (judge, cands) in enumerate(segmentations()):
+        best = progress.best
         cands = segmentation.merge(judge, cands, closed=closed)
         cap = max_segments
         if best is not None and best.converged:
@@ -272,16 +336,6 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             break
         found = refine.split_loop(task, judge, cands, cap)
         if best is None or found.better_than(best):
-            best = found
+            progress.best = found
         if rung and found.converged and not found.tol_splits:
             break  # met without a split for the tolerance: a smaller margin gives no fewer
-    fits = sum(j.fits for j in judges)  # the search's span fits (the merge pass's not counted)
-    best = refine.merge_pass(task, fitter, best)
-    res = result(best, bisection_count, fits)
-    if best.stalled and not res.converged:
-        res.message = ("splitting stopped: %d splits in a row did not lower the largest "
-                       "deviation (%.3g); %s" % (refine.STALL_ROUNDS, float(np.max(best.dev) * L),
-                                                 res.message))
-    return res
-
-

@@ -60,6 +60,7 @@ class Task:
     ends: Ends
     limits: blade.BladeLimits
     tol: float
+    budget: object = None   # a ``bounds.Budget``: each ``fit_chain`` spends its pieces
 
 
 @dataclasses.dataclass
@@ -107,6 +108,8 @@ def fit_chain(task, fitter, cands):
     """
     data_pts, work, closed, continuity = task.data_pts, task.work, task.closed, task.continuity
     tol_n = task.tol
+    if task.budget is not None:
+        task.budget.spend("chain", len(cands))
     templates = [_template(c, fitter) for c in cands]
     split_owner = _owner(cands, work, len(data_pts), closed)
     common = dict(closed=closed, continuity=continuity, ends=task.ends, limits=task.limits,

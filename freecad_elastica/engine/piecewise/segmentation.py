@@ -140,6 +140,7 @@ class SpanFitter:
         self.confirmed = set()  # spans the full fitter has judged
         self.fits = 0
         self.cold_fits = 0
+        self.budget = None  # a ``bounds.Budget`` shared by every judge of one search
 
     def span_points(self, i, j):
         idx = np.arange(i, j + 1)
@@ -239,6 +240,8 @@ class SpanFitter:
     def _fit(self, i, j, thorough=False):
         pts = self.span_points(i, j)
         self.fits += 1
+        if self.budget is not None:
+            self.budget.spend("span")
         ends, ang = self._ends(i, j)
         opt = self.search
         extra = {} if opt.fit_points is None else {"per_piece": opt.fit_points}
@@ -281,6 +284,8 @@ class SpanFitter:
     def _cold(self, i, j, pts, ang):
         """The verdict of the full multi-start fitter on span [i, j]."""
         self.cold_fits += 1
+        if self.budget is not None:
+            self.budget.spend("cold")
         self.confirmed.add(self._key(i, j))
         try:
             result = self.single_fit(pts, fix_endpoints=True, fix_tangents=self.fix_tangents,
@@ -320,6 +325,7 @@ class SpanFitter:
                          tolerance=self.tolerance, margin=margin, limits=self.limits,
                          single_fit=self.single_fit, search=self.search)
         new.jumps = self.jumps
+        new.budget = self.budget
         for key, c in self.cache.items():
             limits_ok = all(c.blade.values())
             if c.elastica is not None and c.deviation <= margin * self.tolerance and limits_ok:
