@@ -134,7 +134,8 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     shorter than any piece of the working sample can be (``bounds``).  The search
     makes at most a budget of fits proportional to ``max_segments``; when it is spent
     the best chain so far is returned (its message says so), or, with none, an
-    ``ElasticaError`` says the tolerance could not be met within ``max_segments``.  Blade limits (each optional, reported per piece):
+    ``ElasticaError`` says the tolerance could not be met within ``max_segments``.
+    Blade limits (each optional, reported per piece):
     ``no_inflection``, ``max_curvature`` (1 / minimum bend radius),
     ``max_length``.  ``compare_bisection`` reports the piece count of §5's
     plain bisection as ``bisection_segments``: split at arc-length middles

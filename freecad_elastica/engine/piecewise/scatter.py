@@ -127,3 +127,43 @@ def check(pts, tolerance, closed):
         "through them; the turn changes sign at %.0f %% of the samples): they are further than "
         "the tolerance from any smooth piece of %d samples, the fewest a piece covers; raise "
         "tolerance or smooth the input" % (tolerance, spread, WINDOW, 100 * changes, WINDOW))
+
+
+def _passes(pts, tol):
+    """Whether a circle or a cubic (principal frame) passes within ``tol`` of every sample."""
+    win = pts[None]
+    with np.errstate(all="ignore"):
+        worst = min(float(np.max(_circle_residuals(win))), float(np.max(_cubic_residuals(win))))
+    return not (worst > tol)
+
+
+def piece_estimate(pts, tol, closed):
+    """Pieces of a greedy cover of ``pts`` by spans a circle or a cubic follows within ``tol``.
+
+    Each span covers at least ``WINDOW`` samples, as a piece does; a span
+    that no local model follows at that size counts as one piece.  (A
+    closed curve is covered from its first sample as if open.)
+    """
+    pts = np.asarray(pts, dtype=float)
+    last = len(pts) - 1
+    count, i = 0, 0
+    while i < last:
+        lo = min(i + WINDOW - 1, last)
+        if lo == last or not _passes(pts[i:lo + 1], tol):
+            count, i = count + 1, lo
+            continue
+        a, step, bad = lo, WINDOW, last + 1
+        while a + 1 < bad:               # gallop, then bisect, on the end index
+            b = min(a + step, bad - 1)
+            if not _passes(pts[i:b + 1], tol):
+                bad = b
+                break
+            a, step = b, 2 * step
+        while bad - a > 1:
+            mid = (a + bad) // 2
+            if _passes(pts[i:mid + 1], tol):
+                a = mid
+            else:
+                bad = mid
+        count, i = count + 1, a
+    return count
