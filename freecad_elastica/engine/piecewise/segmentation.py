@@ -367,7 +367,9 @@ def bisect(fitter, s, first, last, *, max_segments):
     points, and tangents for G1/G2) is within the *full* tolerance and the
     blade limits — not within the search's margin — and a rejection is the
     full fitter's (``SpanFitter.confirm``), so the count it gives is not
-    inflated by a cheap verdict.
+    inflated by a cheap verdict.  Once it has ``max_segments`` pieces it
+    neither confirms nor splits any more (it cannot be a start then): a
+    count above ``max_segments`` means only "more than max_segments".
     """
     L = float(s[-1])
     out = []
@@ -378,9 +380,10 @@ def bisect(fitter, s, first, last, *, max_segments):
 
     def rec(i, j):
         c = fitter(i, j)
-        if not plain(c):
+        full = len(out) >= max_segments
+        if not plain(c) and not full:
             c = fitter.confirm(i, j)
-        if plain(c) or j - i < 2 * MIN_SPAN or len(out) + 1 >= max_segments * 4:
+        if plain(c) or j - i < 2 * MIN_SPAN or full:
             out.append(c)
             return
         k = _split_index(s, i, j, fitter.n, fitter.closed, L)
