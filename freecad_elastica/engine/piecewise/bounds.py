@@ -9,7 +9,7 @@ bounded by a :class:`Budget` proportional to ``max_segments`` (at least
 verdicts, ``COLD_FITS`` of them by the full multi-start fitter, and
 ``CHAIN_FITS`` pieces refitted in chain fits (the joint fit with its
 fall-backs; one of m pieces counts m).  The valid test curves stay well
-inside the smallest budget (240, 48, 48; measured at most 115 verdicts, 21
+inside the smallest budget (160, 48, 48; measured at most 115 verdicts, 21
 multi-start fits and 9 chain fits of 4 pieces).  When a kind is spent the
 search stops (:class:`OutOfWork`): ``fit_piecewise`` returns the best
 chain it had fitted, saying so (a chain within the tolerance is a correct
@@ -24,7 +24,7 @@ from ..errors import ElasticaError
 from .segmentation import MIN_SPAN
 
 #: single-piece verdicts per allowed piece (``max_segments``)
-SPAN_FITS = 30
+SPAN_FITS = 20
 #: of them, by the full multi-start fitter (each costs up to seconds)
 COLD_FITS = 6
 #: pieces refitted in chain fits, per allowed piece: a chain fit (the joint fit of the
