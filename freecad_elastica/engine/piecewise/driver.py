@@ -53,9 +53,10 @@ Decisions: G2 needs equal curvature where the single fits know nothing of
 it, so its segmentation margins are smaller.  ``hold_ends`` does
 not apply to a closed curve (it has no ends; every join, the seam too,
 gets the same continuity).  ``closed=True`` on input whose end is not at
-its start closes it with a straight return to the first point appended as
-a sample; ``closed=False`` on closed input fits it as an open chain whose
-two ends happen to meet.
+its start closes it with a straight return to the first point, sampled at
+the input's median step (at most as many samples as the input has), so
+that the pieces along it hold samples; ``closed=False`` on closed input
+fits it as an open chain whose two ends happen to meet.
 """
 
 import math
@@ -101,6 +102,17 @@ def _lead_fit(pts, *, fix_endpoints, fix_tangents, tangents):
     from ..continuous.fit import fit
     return fit(pts, fix_endpoints=fix_endpoints, fix_tangents=fix_tangents,
                tangents=tangents if fix_tangents else None)
+
+
+def _straight_return(arr):
+    """Samples on the straight return from the last point to the first (that one included),
+    spaced as the input's median step: pieces along the return then hold samples."""
+    steps = np.hypot(*np.diff(arr, axis=0).T)
+    gap = float(np.hypot(*(arr[0] - arr[-1])))
+    step = float(np.median(steps[steps > 0])) if np.any(steps > 0) else gap
+    count = int(min(max(math.ceil(gap / step), 1), len(arr)))
+    t = np.arange(1, count + 1)[:, None] / count
+    return arr[-1] + t * (arr[0] - arr[-1])
 
 
 def _working_indices(s, closed, count):
@@ -181,7 +193,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     arr = clean_points(points, allow_closed=True)
     closed = is_closed(arr) if closed is None else bool(closed)
     if closed and not is_closed(arr):
-        arr = np.vstack([arr, arr[:1]])
+        arr = np.vstack([arr, _straight_return(arr)])
     if closed:
         arr[-1] = arr[0]
         max_segments = max(max_segments, 2)
