@@ -1,5 +1,6 @@
 """Issue 12, piecewise: no piece is reported without samples; impossible limits are refused
-before any fit runs."""
+before any fit runs; input the search cannot meet ends in a refusal naming the argument, or
+in a correct chain, within a counted budget of fits (deliverable 3, bounded work)."""
 
 import types
 
@@ -63,3 +64,146 @@ def test_impossible_or_bad_options_are_refused_at_once(kwargs, words):
         fit_piecewise(pts, tol, **kwargs)
     for word in words:
         assert word in str(info.value)
+
+
+# --- bounded work (issue 12, deliverable 3) -------------------------------------------------
+# Inputs that once ran for minutes.  Each must end in a refusal that names the argument or
+# the tolerance, or in a correct chain; and the work is counted (not timed): the fits the
+# search makes never exceed the budget of ``bounds``, which the spy below checks from the
+# calls themselves rather than from the budget's own counter.
+
+def _c_curve(n=60):
+    from freecad_elastica.engine.examples import bezier_points
+    return bezier_points("C-deep", n)
+
+
+def _length(pts):
+    return float(np.hypot(*np.diff(pts, axis=0).T).sum())
+
+
+@pytest.fixture
+def work(monkeypatch):
+    """Counts of the search's span verdicts, full single fits and chain fits."""
+    from freecad_elastica.engine.piecewise import refine, segmentation
+    counts = {"span": 0, "cold": 0, "chain": 0}
+
+    def counted(kind, fn):
+        def wrapper(*args, **kwargs):
+            counts[kind] += 1
+            return fn(*args, **kwargs)
+        return wrapper
+
+    monkeypatch.setattr(segmentation.SpanFitter, "_fit",
+                        counted("span", segmentation.SpanFitter._fit))
+    monkeypatch.setattr(segmentation.SpanFitter, "_cold",
+                        counted("cold", segmentation.SpanFitter._cold))
+    monkeypatch.setattr(refine, "fit_chain", counted("chain", refine.fit_chain))
+    return counts
+
+
+def _within_budget(counts, max_segments):
+    from freecad_elastica.engine.piecewise import bounds
+    assert counts["span"] <= bounds.SPAN_FITS * max_segments + 1
+    assert counts["cold"] <= bounds.COLD_FITS * max_segments + 1
+    assert counts["chain"] <= bounds.CHAIN_FITS * max_segments + 1
+
+
+def _refused_or_correct(call, pts, tol, words):
+    """The ElasticaError (its message holding every one of ``words``) or the checked result."""
+    try:
+        res = call()
+    except ElasticaError as exc:
+        for word in words:
+            assert word in str(exc), str(exc)
+        return exc
+    assert all(len(seg.points) > 0 for seg in res.segments)
+    if res.converged:
+        dense = np.vstack([seg.elastica.points(np.linspace(0.0, 1.0, 2001))
+                           for seg in res.segments])
+        gap = np.min(np.hypot(*(np.asarray(pts)[:, None, :] - dense[None, :, :]).T), axis=0)
+        assert np.max(gap) <= tol * (1 + 1e-6) + 1e-3 * tol
+    else:
+        assert "tolerance" in res.message   # a chain that misses says so, and where
+    return res
+
+
+def test_noise_far_above_the_tolerance_is_refused_before_any_fit(work):
+    P = _c_curve()
+    L = _length(P)
+    noisy = P + np.random.default_rng(2).normal(scale=0.1 * L, size=P.shape)
+    out = _refused_or_correct(lambda: fit_piecewise(noisy, 2.0), noisy, 2.0,
+                              ("tolerance 2 ", "scatter of the samples"))
+    assert isinstance(out, ElasticaError)
+    assert work == {"span": 0, "cold": 0, "chain": 0}
+
+
+def test_smooth_curves_and_a_zigzag_sampled_at_its_corners_pass_the_scatter_check():
+    # valid input is not refused: the C itself, sparse samples of every example Bézier,
+    # and a G0 zigzag whose edges hold 6 samples each (20 straight pieces meet it exactly)
+    from freecad_elastica.engine.examples import bezier_points, example_names
+    from freecad_elastica.engine.piecewise import scatter
+    assert scatter.estimate(_c_curve(), False) < 1e-3
+    for name in example_names():
+        # 12 samples: circles and cubics through 6 of them miss by up to ~0.1 here, but
+        # the turn does not change sign as on noise, so even a tolerance of 1e-3 passes
+        scatter.check(bezier_points(name, 12), 1e-3, False)
+    corners = np.array([(5.0 * k, 10.0 * (k % 2)) for k in range(21)])
+    zigzag = np.vstack([np.linspace(a, b, 6)[:-1] for a, b in zip(corners[:-1], corners[1:])]
+                       + [corners[-1:]])
+    assert scatter.estimate(zigzag, False) < 1e-9
+
+
+def _zigzag(teeth=10, n=60):
+    corners = np.array([(5.0 * k, 10.0 * (k % 2)) for k in range(2 * teeth + 1)])
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(corners, axis=0).T))])
+    u = np.linspace(0.0, s[-1], n)
+    return np.column_stack([np.interp(u, s, corners[:, 0]), np.interp(u, s, corners[:, 1])])
+
+
+def test_g0_zigzag_below_its_sample_scatter_is_bounded(work):
+    pts = _zigzag()
+    _refused_or_correct(lambda: fit_piecewise(pts, 0.5, continuity="G0"), pts, 0.5,
+                        ("tolerance 0.5 ",))
+    _within_budget(work, 50)
+
+
+def test_max_length_shorter_than_any_piece_is_refused_naming_the_least(work):
+    P = _c_curve()
+    L = _length(P)
+    with pytest.raises(ElasticaError) as info:
+        fit_piecewise(P, 2.0, max_length=L / 200, max_segments=200)
+    text = str(info.value)
+    assert "max_length" in text and "must be at least" in text
+    assert work == {"span": 0, "cold": 0, "chain": 0}
+    # the least length it names is allowed: no refusal there
+    least = float(text.rsplit("at least", 2)[1].split()[0].rstrip(";"))
+    assert 0 < least < L
+
+
+@pytest.fixture
+def small_budget(monkeypatch):
+    """The budget of max_segments alone (no LEAST_SEGMENTS floor): short enough for a test."""
+    from freecad_elastica.engine.piecewise import bounds
+    monkeypatch.setattr(bounds, "LEAST_SEGMENTS", 1)
+
+
+def test_random_walk_at_tolerance_2_is_bounded(work, small_budget):
+    # rough at every scale but not noise (its scatter is ~0.15): circles and cubics cover
+    # it with ~9 pieces, so it is fitted or the budget stops it; at the default
+    # max_segments = 50 the same budget rule takes minutes (bench/piecewise_bounds.py)
+    pts = np.cumsum(np.random.default_rng(1).normal(size=(301, 2)), axis=0)
+    out = _refused_or_correct(lambda: fit_piecewise(pts, 2.0, max_segments=3), pts, 2.0,
+                              ("tolerance 2 ", "max_segments = 3"))
+    _within_budget(work, 3)
+    if not isinstance(out, ElasticaError):
+        assert len(out.segments) <= 3
+
+
+def test_closed_on_an_open_curve_is_bounded_and_no_piece_is_empty(work, small_budget):
+    # closing the C with a straight return makes two corners a G1 chain must round
+    P = _c_curve()
+    out = _refused_or_correct(lambda: fit_piecewise(P, 2.0, closed=True, max_segments=4), P,
+                              2.0, ("tolerance 2 ", "max_segments = 4"))
+    _within_budget(work, 4)
+    if not isinstance(out, ElasticaError):
+        assert out.closed and len(out.segments) <= 4
