@@ -2,13 +2,16 @@
 with a hard timeout, and a table of outcomes per entry point.
 
     /usr/bin/python3 bench/fuzz.py [--count 5000] [--jobs 2] [--timeout 60] [--seed 12]
+                                   [--entry fit_piecewise]
 
 Outcomes: ``ok`` (a result with only finite numbers; an exact arc's k = inf excepted),
 ``refused`` (an ElasticaError), ``internal`` (the entry's last guard was reached: a bug),
 ``other`` (any other exception: a bug), ``timeout``, ``nan`` (NaN or inf in a result or a
 JSON file), and for the CLI ``cli-format`` (a refusal that is not one ``error: …`` line with
 exit 2) and ``warning`` (a warning printed).  Cases come from ``bench/fuzz_cases.py``.
-The exit code is 0 when no bug outcome occurred.
+``--entry`` keeps only the cases of one entry point (the same cases a full run of
+``--count`` makes, so a case keeps its number).  The exit code is 0 when no bug outcome
+occurred.
 """
 
 import argparse
@@ -110,7 +113,7 @@ def _child(index, conn):
 def run(cases, jobs, timeout):
     """Run every case in its own forked process; yields (index, entry, outcome, detail, s)."""
     ctx = mp.get_context("fork")
-    pending = list(range(len(cases)))
+    pending = [i for i, case in enumerate(cases) if case is not None]
     running = []
     while pending or running:
         while pending and len(running) < jobs:
@@ -149,8 +152,13 @@ def main(argv=None):
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--timeout", type=float, default=60.0)
     ap.add_argument("--seed", type=int, default=12)
+    ap.add_argument("--entry", default=None,
+                    help="run only this entry point's cases, e.g. fit_piecewise or CLI")
     args = ap.parse_args(argv)
     cases, workdir = all_cases(args.count, args.seed)
+    if args.entry is not None:
+        # blanks keep the numbering of the full run; run() skips them
+        cases = [c if c[0] == args.entry else None for c in cases]
     CASES[:] = cases
     table = collections.defaultdict(collections.Counter)
     examples = collections.defaultdict(list)
@@ -164,7 +172,8 @@ def main(argv=None):
             examples[(entry, outcome)].append("case %d: %s" % (index, detail))
         if done % 500 == 0:
             print("... %d of %d (%.0f s)" % (done, len(cases), time.time() - start), flush=True)
-    print("\n%d cases in %.0f s (%d jobs), files in %s\n" % (len(cases), time.time() - start,
+    ran = sum(case is not None for case in cases)
+    print("\n%d cases in %.0f s (%d jobs), files in %s\n" % (ran, time.time() - start,
                                                             args.jobs, workdir))
     print("%-14s" % "entry" + "".join("%11s" % o for o in OUTCOMES) + "%11s" % "slowest s")
     for entry in sorted(table):
