@@ -94,6 +94,28 @@ def _predictions(xy, spans):
     return 0.5 * (xy[lo] + xy[hi]), xy[hi] - xy[lo], both
 
 
+def _row_medians(a):
+    """np.nanmedian(a, axis=1), the same numbers, fast: a row's NaNs (pairs without both
+    members, near the ends) are its last columns, so the full rows take one np.median and
+    the others the middle of their sorted leading values (NaNs sort last)."""
+    valid = ~np.isnan(a).reshape(len(a), a.shape[1], -1).any(axis=2)
+    counts = valid.sum(axis=1)
+    if not np.array_equal(valid, np.arange(a.shape[1]) < counts[:, None]):
+        return np.nanmedian(a, axis=1)     # not the pairs' pattern: numpy's own way
+    out = np.full((len(a),) + a.shape[2:], np.nan)
+    full = counts == a.shape[1]
+    if full.any():
+        out[full] = np.median(a[full], axis=1)
+    part = ~full & (counts > 0)
+    if part.any():
+        ordered = np.sort(a[part], axis=1)
+        c = counts[part].reshape((-1, 1) + (1,) * (a.ndim - 2))
+        lo = np.take_along_axis(ordered, (c - 1) // 2, axis=1)[:, 0]
+        hi = np.take_along_axis(ordered, c // 2, axis=1)[:, 0]
+        out[part] = 0.5 * (lo + hi)       # as np.median: the middle, or the mean of two
+    return out
+
+
 def suspects(xy):
     """Boolean mask of the pre-screen's suspects (all False for fewer than MIN_SAMPLES).
 
@@ -118,12 +140,12 @@ def suspects(xy):
     unit = chords / np.maximum(length, 1e-300)[..., None]
     inner = slice(EDGE, n - EDGE)
     # the median direction and prediction: pairs spoiled by outliers do not count
-    direction = np.nanmedian(unit[inner], axis=1)
+    direction = _row_medians(unit[inner])
     direction /= np.maximum(np.hypot(direction[:, 0], direction[:, 1]), 1e-300)[:, None]
-    off = xy[inner] - np.nanmedian(mid[inner], axis=1)
+    off = xy[inner] - _row_medians(mid[inner])
     across = np.abs(direction[:, 0] * off[:, 1] - direction[:, 1] * off[:, 0])
     along = np.abs(direction[:, 0] * off[:, 0] + direction[:, 1] * off[:, 1])
-    chord = np.nanmedian(length[inner], axis=1)
+    chord = _row_medians(length[inner])
     # across: a midpoint is off a clean curve by ≤ chord²κ/8, below HALF a chord unless the
     # chord turns by more than 4 rad
     floor = np.maximum(np.maximum(GROSS * np.median(across), SPAN * noise_level(xy).spacing),

@@ -137,3 +137,22 @@ def test_sparse_clean_bends_are_not_taken_for_noise():
     pts = Elastica(5.0, -2.24, 3.19, 0.9, -0.03).points(np.linspace(0.0, 1.0, 48))
     assert noise_level(pts).ratio > SWITCH
     assert binned_geometry(pts, _local_geometry, SampledGeometry) is None
+
+
+def test_row_medians_are_numpys_nanmedian():
+    """The pre-screen's fast median equals np.nanmedian bit for bit, on the pairs' NaN
+    pattern (trailing NaNs) and on any other."""
+    import warnings
+    from freecad_elastica.engine.robust import _row_medians
+    rng = np.random.default_rng(5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)      # all-NaN rows
+        for shape in ((60, 7, 2), (60, 7), (3, 4)):
+            for _ in range(50):
+                a = rng.normal(size=shape)
+                counts = rng.integers(0, shape[1] + 1, shape[0])
+                a[np.arange(shape[1])[None, :] >= counts[:, None]] = np.nan
+                assert np.array_equal(_row_medians(a), np.nanmedian(a, axis=1), equal_nan=True)
+                b = rng.normal(size=shape)
+                b[rng.random(shape[:2]) < 0.2] = np.nan
+                assert np.array_equal(_row_medians(b), np.nanmedian(b, axis=1), equal_nan=True)
