@@ -87,7 +87,15 @@ def test_one_far_outlier_gives_a_finite_fit():
     res = fit(Q)
     assert np.all(np.isfinite(res.elastica.params)) and math.isfinite(res.R4)
     dist = np.hypot(*(res.points - Q).T)        # sample to its foot point
-    assert np.all(np.isfinite(dist)) and res.max_distance == pytest.approx(dist.max(), rel=1e-9)
+    assert np.all(np.isfinite(dist))
+    # the outlier is left out and named (issue 12, robust.py); the distances reported are
+    # those of the samples kept, and the fit is that of the clean curve
+    assert res.outliers == (100,)
+    kept = np.ones(len(Q), dtype=bool)
+    kept[100] = False
+    assert res.max_distance == pytest.approx(dist[kept].max(), rel=1e-9)
+    clean = fit(np.delete(Q, 100, axis=0))
+    assert res.R4 == pytest.approx(clean.R4, rel=1e-9)
 
 
 def test_samples_bunched_at_one_end_are_fitted():
