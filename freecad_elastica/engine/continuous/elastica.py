@@ -259,6 +259,11 @@ class Elastica:
         return type(self)(self.k, self.s0 + self.ell, -self.ell, self.S, self.phi,
                           self.x0, self.y0)
 
+    def canonical(self):
+        """The same curve, same direction, in canonical parameters (see :mod:`.canonical`)."""
+        from .canonical import canonical
+        return canonical(self)
+
     def __repr__(self):
         inner = ", ".join("%s=%.17g" % (n, getattr(self, n)) for n in PARAM_NAMES)
         return "%s(%s)" % (type(self).__name__, inner)
