@@ -439,7 +439,7 @@ def _choose(problem, pts, candidates, residuals, init_curve, mode):
         gnorm = _gradient_norm(problem, curve, tau)
     residuals = dict(residuals)
     return FitResult(
-        elastica=curve, points=curve.points(tau), R4=r4(F, L), objective=F,
+        elastica=curve.canonical(), points=curve.points(tau), R4=r4(F, L), objective=F,
         max_distance=float(dist.max()), rms_distance=float(np.sqrt(np.dot(w, dist ** 2) / L)),
         iterations=int(iters), evaluations=int(evals), gradient_norm=gnorm,
         converged=converged, message=message, constraint_violation=float(viol),

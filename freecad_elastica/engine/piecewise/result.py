@@ -131,7 +131,8 @@ def _distance_to_piece(piece, pts, samples=512):
 def assemble(outcome, cands, pts, owner, dist, dev, *, closed, continuity, limits, tolerance,
              centre, scale, greedy_count, bisection_count, fits, hold_ends):
     """Build the result in input units from the normalized joint-fit ``outcome``."""
-    pieces = [to_input_units(p, centre, scale) for p in outcome.pieces]
+    # canonical parameters at output only; the joint fit's own pieces stay as they are
+    pieces = [to_input_units(p, centre, scale).canonical() for p in outcome.pieces]
     real_pts = centre + scale * pts
     segments, rows, checks_all, failed = [], [], [], []
     for i, piece in enumerate(pieces):
