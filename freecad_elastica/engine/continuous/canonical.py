@@ -43,9 +43,9 @@ Identities (E(·) is the integral in the argument, E odd, cn even, sn odd):
    from γ(0) of length |ℓ|S in the direction φ (+π when ℓ < 0).
 
 The implementation reduces s0 with the exact IEEE remainder and sets p = γ(0) -
-S·R_φ'·ζ(s0') (identities 1-2 in closed form would give the same p; anchoring at
-γ(0) keeps the start point bit-for-bit where it was computed and needs no bookkeeping
-of j).  A set already canonical is returned as it is, so canonical is idempotent
+S·R_φ'·ζ(s0') (identities 1-2 in closed form give the same p; anchoring at γ(0)
+keeps the start point where the input put it, to one rounding, and needs no
+bookkeeping of j).  A set already canonical is returned as it is, so canonical is idempotent
 exactly.  φ is reduced mod 2π, so ``tangent_angle`` of the result may differ from the
 input's by a multiple of 2π (identity 1 for k > 1 does that too).
 """
