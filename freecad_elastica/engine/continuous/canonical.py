@@ -13,6 +13,8 @@ period of the curvature 2k·cn for every k ≠ 1):
   start point, as :meth:`Elastica.line` makes it.
 * ``CircularArc`` (k = ∞): returned as it is.
 k and S (apart from the line) never change; p is recomputed so that γ(0) stays put.
+``fit`` reports its curve so (``FitResult.elastica``), ``fit_piecewise`` its pieces
+(``piecewise.result.assemble``, at output only).
 
 Identities (E(·) is the integral in the argument, E odd, cn even, sn odd):
 1. Period.  cn, dn² and sn·dn repeat every P, so ζ'(s) = (2dn² - 1, 2k sn dn) does and
