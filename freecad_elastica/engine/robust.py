@@ -216,7 +216,8 @@ def _merged(result, xy, keep):
     """``result`` (a fit of xy[keep]) as the result for every sample: foot points of all,
     the samples left out as ``outliers``; distances and R4 stay those of the kept ones."""
     _, foot = distances(result.elastica, xy)
-    foot[keep] = result.points
+    if len(result.points) == int(keep.sum()):      # (else the fit dropped repeated points)
+        foot[keep] = result.points
     return dataclasses.replace(result, points=foot,
                                outliers=tuple(int(i) for i in np.flatnonzero(~keep)))
 
@@ -244,8 +245,12 @@ def rejecting_outliers(fit_fn):
             d = np.zeros(len(xy))
             if not keep.all():
                 d = distances(result.elastica, xy, keep)[0]
-            # the kept samples' own distances are the fit's (exact foot points)
-            d[keep] = np.hypot(*(result.points - xy[keep]).T)
+            # the kept samples' own distances are the fit's (exact foot points), unless the
+            # fit dropped some of them as repeated points (then measured here)
+            if len(result.points) == int(keep.sum()):
+                d[keep] = np.hypot(*(result.points - xy[keep]).T)
+            else:
+                d[keep] = distances(result.elastica, xy[keep])[0]
             sigma = 1.4826 * float(np.median(d))
             if best is not None and sigma > WORSE * best[0] + ROUND_OFF * result.length:
                 # samples taken back spoiled the fit of the others (a burst near another part

@@ -347,3 +347,23 @@ def test_a_line_whose_rounding_makes_it_slightly_curved():
     L = float(np.hypot(*np.diff(pts, axis=0).T).sum())
     res = fit(pts)
     assert res.max_distance <= 1e-6 * L and res.length == pytest.approx(L, rel=1e-6)
+
+
+def test_an_outlier_between_repeated_points_is_left_out():
+    """Fuzz seed 2027, case 3789: with the outlier left out, its two neighbours are the same
+    point, which the fit drops as repeated; the outlier layer then paired the fit's points
+    with the wrong samples (internal error).  Now: the outlier named, one row per sample."""
+    Q = bezier_points("C-deep", 200).copy()
+    Q[101] = Q[99]
+    Q[100] += 120.0
+    res = fit(Q)
+    assert res.outliers == (100,) and len(res.points) == len(Q)
+    clean = fit(np.delete(Q, [100, 101], axis=0))
+    assert res.R4 == pytest.approx(clean.R4, rel=1e-6)
+
+
+def test_design_refuses_an_angle_beyond_its_limit():
+    """Fuzz seed 2027, case 1416: start_angle = -1e300 overflowed inside design."""
+    refused(lambda: design((4.86, 0.0), -1e300, (7.34, -3.97), 0.257, 14, kind="min_variation"),
+            "start_angle", "at most 1e+06")
+    refused(lambda: design((0, 0), 0.5, (1, 0), 2e6, 16), "end_angle", "at most 1e+06")

@@ -41,7 +41,7 @@ import numpy as np
 
 from ..errors import ElasticaError
 from ..guard import public
-from ..inputs import point2, real_number
+from ..inputs import MAX_ANGLE, point2, real_number
 from .frames import PaperFrame, polyline
 from .result import DesignResult
 from .solve import solve, target_system
@@ -160,7 +160,10 @@ def design(start, start_angle, end, end_angle, N, *, kind="classical", alpha=1.0
     (its numbers are then those of the closest attempt).
     """
     start, end = _point("start", start), _point("end", end)
-    a0, a1 = _number("start_angle", start_angle), _number("end_angle", end_angle)
+    # an angle beyond MAX_ANGLE (1e6 rad) is no direction the frames can turn exactly
+    allowed = "a finite angle in radians of at most %g in magnitude" % MAX_ANGLE
+    a0, a1 = (real_number(n, v, allowed=allowed, low=-MAX_ANGLE, high=MAX_ANGLE)
+              for n, v in (("start_angle", start_angle), ("end_angle", end_angle)))
     frame, L = PaperFrame.between(start, end)
     _check_span(L)
     psi0, psiN = float(frame.angle_to_paper(a0)), float(frame.angle_to_paper(a1))
