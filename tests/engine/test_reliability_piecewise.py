@@ -207,3 +207,77 @@ def test_closed_on_an_open_curve_is_bounded_and_no_piece_is_empty(work, small_bu
     _within_budget(work, 4)
     if not isinstance(out, ElasticaError):
         assert out.closed and len(out.segments) <= 4
+
+
+# --- bounded work, measured in model evaluations (work_meter) ----------------------------------
+# Fits differ in cost by 10x and more, so the budget also bounds the work itself, per piece
+# the search is expected to need (``bounds.expected_pieces``).
+
+def _random_walk(steps=300, seed=1):
+    return np.cumsum(np.random.default_rng(seed).normal(size=(steps + 1, 2)), axis=0)
+
+
+def test_work_meter_counts_evaluations_by_their_size():
+    from freecad_elastica.engine import work_meter
+    e = Elastica(0.7, 0.1, 1.5, 2.0, 0.3, 0.0, 0.0)
+    before = work_meter.done()
+    e.points(200)
+    small = work_meter.done() - before
+    before = work_meter.done()
+    e.points(20000)
+    large = work_meter.done() - before
+    # a call costs 1 + n / SAMPLES_PER_CALL units: 200 samples about 2, 20,000 about 101
+    assert 1.0 <= small <= 4.0 * (1.0 + 200 / work_meter.SAMPLES_PER_CALL)
+    assert large == pytest.approx(small - 200 / work_meter.SAMPLES_PER_CALL
+                                  + 20000 / work_meter.SAMPLES_PER_CALL, rel=0.05)
+
+
+def test_expected_pieces_follow_circles_and_cubics_unless_a_blade_limit_is_set():
+    from freecad_elastica.engine.piecewise import bounds
+    t = np.linspace(0.0, 1.0, 201)
+    arc = np.column_stack([np.cos(2.0 * t), np.sin(2.0 * t)]) / 2.0   # length 1
+    assert bounds.expected_pieces(arc, 1e-3, False, BladeLimits()) == 1
+    # an S of two such arcs turning opposite ways (point symmetric about the join): two
+    s_curve = np.vstack([arc, arc[-1] + (arc[-1] - arc[::-1])[1:]])
+    assert bounds.expected_pieces(s_curve / 2.0, 1e-4, False, BladeLimits()) == 2
+    # blade limits leave the work to max_segments
+    assert bounds.expected_pieces(arc, 1e-3, False, BladeLimits(max_length=0.2)) is None
+    assert bounds.expected_pieces(arc, 1e-3, False, BladeLimits(no_inflection=True)) is None
+    assert bounds.expected_pieces(arc, 1e-3, False, BladeLimits(max_curvature=9.0)) is None
+    budget = bounds.Budget(50, 1, "G1")
+    assert budget.work_limit == bounds.WORK_PER_PIECE * bounds.LEAST_PIECES
+    assert bounds.Budget(50, 10, "G2").work_limit == \
+        bounds.WORK_PER_PIECE * 10 * bounds.G2_WORK
+    assert bounds.Budget(3, 10, "G1").work_limit == bounds.WORK_PER_PIECE * 3
+    assert bounds.Budget(50, None, "G1").work_limit == bounds.WORK_PER_PIECE * 50
+
+
+def test_random_walk_stops_at_its_work_budget(work, monkeypatch):
+    # the 300-step random walk at tolerance 2 with the default max_segments: rough at every
+    # scale, its verdicts and chain fits run to their limits; with a tenth of the work budget
+    # the search stops at it (by the meter, read here independently of the budget) and
+    # returns a correct chain or refuses naming the tolerance and max_segments
+    from freecad_elastica.engine import work_meter
+    from freecad_elastica.engine.piecewise import bounds
+    monkeypatch.setattr(bounds, "WORK_PER_PIECE", bounds.WORK_PER_PIECE / 10)
+    limits = []
+    budget = bounds.Budget
+
+    def recorded(*args):
+        b = budget(*args)
+        limits.append(b.work_limit)
+        return b
+
+    monkeypatch.setattr(bounds, "Budget", recorded)
+    pts = _random_walk()
+    before = work_meter.done()
+    out = _refused_or_correct(lambda: fit_piecewise(pts, 2.0), pts, 2.0,
+                              ("tolerance 2 ", "max_segments = 50", "units of work"))
+    used = work_meter.done() - before
+    # sized for the ~10 pieces circles and cubics need (not max_segments = 50) ...
+    limit, = limits
+    assert bounds.WORK_PER_PIECE * 8 <= limit <= bounds.WORK_PER_PIECE * 12
+    # ... and met: the check comes before each fit, so at most one fit's work beyond it
+    assert limit < used <= 1.5 * limit
+    text = str(out) if isinstance(out, ElasticaError) else out.message
+    assert "units of work" in text

@@ -57,6 +57,7 @@ import scipy.special as sps
 from .elliptic_landen import (BAND_HI, BAND_LO, ascend_chain, climb, complete,
                               descend_chain)
 from ..errors import ElasticaError
+from .. import work_meter
 
 __all__ = ["jacobi", "amplitude", "ellip_e", "quarter_period", "ellip_f",
            "complete_e"]
@@ -311,6 +312,7 @@ def evaluate(u, k, want_dk=False):
     is j of the period reduction (2K for k < 1, 4K for k > 1, 0 at k = 1).
     """
     u = np.asarray(u, dtype=float)
+    work_meter.add(u.size)
     if np.ndim(k) == 0 and u.ndim <= 1:
         # the fit's case: one modulus, a vector of arguments
         try:

@@ -16,11 +16,34 @@ chain it had fitted, saying so (a chain within the tolerance is a correct
 result, perhaps with more pieces than the whole search would give), or,
 with none yet, raises an ``ElasticaError`` saying the tolerance could not
 be met within ``max_segments`` pieces.
+
+The fits differ in cost by 10x and more (a verdict on a rough span runs
+its local solves to their limits), so the budget also bounds the *work*,
+in :mod:`..work_meter` units (about one model evaluation each), counted
+from the start of the search: ``WORK_PER_PIECE`` per piece the search is
+expected to need.  That expectation is the count of circles and cubics
+covering the working sample within the tolerance
+(``scatter.piece_estimate``: 9, 4, 3, 5 on the rounded box, stadium,
+Fig. 10-like and closed test curves, whose chains have 8, 4, 3, 4 pieces),
+at least ``LEAST_PIECES`` and at most ``max_segments``; with a blade limit,
+which can force any number of pieces and makes each verdict dearer, it is
+``max_segments``.  G2 gets ``G2_WORK`` times as much (transition pieces,
+and chain fits that also match curvatures).  Measured on the piecewise
+tests (each search's work at its last check): at most 35,000 units per
+expected piece for G0 and G1, 45,000 × 3 for G2 (the stadium with its
+transitions), 136,000 per allowed piece with ``max_length`` on the closed
+curve; ``WORK_PER_PIECE`` and ``G2_WORK`` leave 1.7x over the first two.
+A 300-step random walk at tolerance 2 (9 pieces expected) stops at
+540,000 units, about two minutes on one core, where it ran for more than
+ten.  The check is made before each fit, so a search ends at most one fit
+past its budget.
 """
 
 import numpy as np
 
+from .. import work_meter
 from ..errors import ElasticaError
+from .scatter import piece_estimate
 from .segmentation import MIN_SPAN
 
 #: single-piece verdicts per allowed piece (``max_segments``)
@@ -32,6 +55,11 @@ COLD_FITS = 6
 CHAIN_FITS = 6
 #: the budget is never smaller than that of this many allowed pieces
 LEAST_SEGMENTS = 8
+#: ``work_meter`` units per expected piece, and the fewest pieces expected
+WORK_PER_PIECE = 60000.0
+LEAST_PIECES = 4
+#: the work budget of a G2 search, relative to G0 and G1
+G2_WORK = 4.0
 
 
 class OutOfWork(Exception):
@@ -45,15 +73,27 @@ class OutOfWork(Exception):
 class Budget:
     """Counts the search's fits and stops it (``OutOfWork``) when one kind is spent."""
 
-    def __init__(self, max_segments):
+    def __init__(self, max_segments, expected_pieces=None, continuity="G1"):
         self.max_segments = int(max_segments)
         m = max(self.max_segments, LEAST_SEGMENTS)
         self.limit = {"span": SPAN_FITS * m, "cold": COLD_FITS * m, "chain": CHAIN_FITS * m}
         self.used = dict.fromkeys(self.limit, 0)
+        pieces = self.max_segments if expected_pieces is None else \
+            min(self.max_segments, max(int(expected_pieces), LEAST_PIECES))
+        self.work_limit = WORK_PER_PIECE * pieces * (G2_WORK if continuity == "G2" else 1.0)
+        self.work_start = work_meter.done()
+
+    @property
+    def work(self):
+        """``work_meter`` units spent since the search began."""
+        return work_meter.done() - self.work_start
 
     def spend(self, kind, amount=1):
         if self.used[kind] + amount > self.limit[kind]:
             raise OutOfWork(self.describe(kind))
+        if self.work > self.work_limit:
+            raise OutOfWork("the search stopped after %.0f units of work (model evaluations), "
+                            "its budget of %.0f for this input" % (self.work, self.work_limit))
         self.used[kind] += amount
 
     def describe(self, kind):
@@ -61,6 +101,16 @@ class Budget:
                  "chain": "pieces refitted in chain fits"}
         return ("the search stopped after %d %s, its budget for max_segments = %d"
                 % (self.used[kind], names[kind], self.max_segments))
+
+
+def expected_pieces(pts, tol, closed, limits):
+    """Pieces the work budget is sized for (see the module docstring); None: ``max_segments``.
+
+    ``pts``, ``tol`` and ``limits`` in the driver's units (unit length).
+    """
+    if limits.active:
+        return None
+    return piece_estimate(pts, tol, closed)
 
 
 def shortest_pieces(pts, tol, closed):

@@ -222,7 +222,8 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     # what the samples cannot support is refused before any fit (``bounds``, ``scatter``)
     scatter.check(arr, tol, closed)
     bounds.check_max_length(P[work], tol_n, closed, limits_n.max_length, scale=L, index=work)
-    budget = bounds.Budget(max_segments)
+    budget = bounds.Budget(max_segments, bounds.expected_pieces(P[work], tol_n, closed, limits_n),
+                           continuity)
     before = np.array([local_frame(P, s, int(i), closed, side=-1) for i in work])
     after = np.array([local_frame(P, s, int(i), closed, side=1) for i in work])
     angles = (before[:, 0], after[:, 0])
