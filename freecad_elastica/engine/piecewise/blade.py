@@ -14,6 +14,10 @@ joint fit.  The final report per piece uses exact checks:
 * *Maximum curvature*: max |κ| over the piece, from the ends, the interior
   extrema of |cn| (where sn = 0) and a dense sample.
 * *Length*: S·|ℓ|.
+* *Stable* (``stable_only``, §6): the piece with its ends, end tangents and
+  length held is a stable equilibrium (``engine.continuous.stability``).  It
+  is no inequality of the joint fit; splitting mends it (a short enough
+  sub-arc is stable), so the split loop cuts an unstable piece in the middle.
 """
 
 import dataclasses
@@ -23,6 +27,7 @@ from typing import Optional
 import numpy as np
 from scipy.special import ellipk
 
+from ..continuous import stability
 from . import pieces as pc
 
 #: curvature samples per piece used as inequality constraints in the joint fit, denser
@@ -35,18 +40,26 @@ class BladeLimits:
     no_inflection: bool = False
     max_curvature: Optional[float] = None
     max_length: Optional[float] = None
+    stable_only: bool = False
 
     @property
     def active(self):
+        """True when a limit enters the joint fit as an inequality (``stable_only`` does not)."""
         return bool(self.no_inflection or self.max_curvature is not None
                     or self.max_length is not None)
+
+    @property
+    def checked(self):
+        """True when any limit is checked per piece."""
+        return self.active or bool(self.stable_only)
 
     def scaled(self, length):
         """The same limits for the curve scaled by 1/``length``."""
         return BladeLimits(
             no_inflection=self.no_inflection,
             max_curvature=None if self.max_curvature is None else self.max_curvature * length,
-            max_length=None if self.max_length is None else self.max_length / length)
+            max_length=None if self.max_length is None else self.max_length / length,
+            stable_only=self.stable_only)
 
 
 def _interval(piece):
@@ -97,7 +110,8 @@ def max_abs_curvature(piece):
 
 
 def check(piece, limits, *, rtol=1e-9):
-    """Per piece: {"no_inflection": ok, "max_curvature": ok, "max_length": ok} for set limits."""
+    """Per piece: {"no_inflection": ok, "max_curvature": ok, "max_length": ok, "stable": ok}
+    for the limits that are set."""
     out = {}
     if limits.no_inflection:
         out["no_inflection"] = not has_inflection(piece)
@@ -105,6 +119,8 @@ def check(piece, limits, *, rtol=1e-9):
         out["max_curvature"] = max_abs_curvature(piece) <= limits.max_curvature * (1 + rtol)
     if limits.max_length is not None:
         out["max_length"] = pc.length_and_grad(piece)[0] <= limits.max_length * (1 + rtol)
+    if limits.stable_only:
+        out["stable"] = stability.is_stable(piece)
     return out
 
 

@@ -323,4 +323,5 @@ def _assemble(result, fits, dev, near, dist, data, tol, continuity, closed):
         table=SegmentTable(rows, limit_cols, columns=DISCRETE_COLUMNS), joins=joins,
         blade=checks_all, failed_pieces=failed, bisection_segments=result.bisection_segments,
         search_segments=result.search_segments, single_fits=result.single_fits,
-        hold_ends=result.hold_ends, limits=result.limits, model="discrete")
+        hold_ends=result.hold_ends, limits=result.limits, model="discrete",
+        stable=[None] * len(fits), stability_margins=[None] * len(fits))

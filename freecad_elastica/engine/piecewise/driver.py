@@ -130,10 +130,11 @@ def _working_indices(s, closed, count):
         model=one_of("continuous", "discrete"), max_segments=whole_in(1, MAX_SEGMENTS),
         closed=optional_flag, hold_ends=flag, no_inflection=flag,
         max_curvature=optional_positive, max_length=optional_positive,
-        compare_bisection=flag, single_fit=optional_callable)
+        compare_bisection=flag, single_fit=optional_callable, stable_only=flag)
 def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max_segments=50,
                   closed=None, hold_ends=True, no_inflection=False, max_curvature=None,
-                  max_length=None, compare_bisection=True, single_fit=None, start=None):
+                  max_length=None, compare_bisection=True, single_fit=None, start=None,
+                  stable_only=False):
     """Fit a chain of elastica to ``points`` within ``tolerance`` (input units).
 
     ``continuity``: "G0" shared points, "G1" shared points and tangents,
@@ -159,7 +160,13 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     ``engine.continuous.fit.fit``).  ``start``: an earlier (continuous) result for
     this curve before a small edit: its joins and pieces are refitted to the new
     input at once (:mod:`.warm_chain`), and the full search runs only if that chain
-    misses the tolerance.  Returns a :class:`PiecewiseResult`.
+    misses the tolerance.  ``stable_only``: every piece must also be a stable
+    equilibrium with its ends, end tangents and length held (§6,
+    ``engine.continuous.stability``; ``result.stable`` reports it per piece
+    whatever this option): the search prefers stable spans and an unstable piece
+    is split in its middle, as one longer than ``max_length`` is, until all are
+    stable or ``max_segments`` is reached (the message then names the pieces).
+    Returns a :class:`PiecewiseResult`.
     """
     if continuity not in CONTINUITIES:
         raise ElasticaError("continuity must be one of %s; got %r" % (", ".join(CONTINUITIES),
@@ -172,7 +179,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
                              max_segments=max_segments, closed=closed, hold_ends=hold_ends,
                              no_inflection=no_inflection, max_curvature=max_curvature,
                              max_length=max_length, compare_bisection=compare_bisection,
-                             single_fit=single_fit, start=start)
+                             single_fit=single_fit, start=start, stable_only=stable_only)
         return discretize(cont, points, tolerance=tolerance, continuity=continuity)
     if model != "continuous":
         raise ElasticaError("the piecewise model must be 'continuous' or 'discrete'; got %r"
@@ -187,7 +194,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     if max_segments < 1:
         raise ElasticaError("max_segments must be at least 1; got %d" % max_segments)
     limits = blade.BladeLimits(bool(no_inflection), _positive("max_curvature", max_curvature),
-                               _positive("max_length", max_length))
+                               _positive("max_length", max_length), bool(stable_only))
     if start is not None:
         start_pieces(start)       # a bad start is refused before any work
     arr = clean_points(points, allow_closed=True)
@@ -280,6 +287,9 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
         res.message = ("splitting stopped: %d splits in a row did not lower the largest "
                        "deviation (%.3g); %s" % (refine.STALL_ROUNDS, float(np.max(best.dev) * L),
                                                  res.message))
+    if stable_only and not all(res.stable):
+        res.message = ("%d of %d pieces are not stable (max_segments = %d): %s"
+                       % (res.stable.count(False), len(res), max_segments, res.message))
     return res
 
 

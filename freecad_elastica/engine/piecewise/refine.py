@@ -14,6 +14,7 @@ import dataclasses
 
 import numpy as np
 
+from ..continuous import stability
 from ..errors import ElasticaError
 from . import blade, segmentation, sequential
 from .g2_homotopy import homotopy_g2
@@ -238,7 +239,7 @@ def split_loop(task, fitter, cands, cap, *, split_all=False):
 
 
 def _limits_hold(task, pieces):
-    if not task.limits.active:
+    if not task.limits.checked:
         return True
     return all(all(blade.check(p, task.limits).values()) for p in pieces)
 
@@ -303,7 +304,8 @@ def _next_split(pieces, cands, dev, tol_n, limits_n, fitter):
     First the piece furthest outside the tolerance, split in the middle
     (§5).  Then the blade limits that splitting always mends, because every
     sub-arc of an elastica is an elastica: a piece longer than
-    ``max_length`` is cut in the middle, a piece with an inflection inside
+    ``max_length`` is cut in the middle, and so is one that is not stable
+    (``stable_only``: a short enough sub-arc is), a piece with an inflection inside
     at its (first) inflection point, which then becomes a join with
     curvature 0 on both sides.  (A too large curvature is not mended by
     cutting; it is reported.)  Pieces shorter than two ``MIN_SPAN`` are
@@ -336,6 +338,10 @@ def _next_split(pieces, cands, dev, tol_n, limits_n, fitter):
     for i, piece in enumerate(pieces):
         if limits_n.max_length is not None and \
                 float(piece.length) > limits_n.max_length * (1 + 1e-9):
+            found = cut(i, None)
+            if found:
+                return found
+        if limits_n.stable_only and not stability.is_stable(piece):
             found = cut(i, None)
             if found:
                 return found

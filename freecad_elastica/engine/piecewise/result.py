@@ -5,6 +5,7 @@ from typing import Any, Dict, List, Optional
 
 import numpy as np
 
+from ..continuous import stability
 from ..objective import r4
 from ..results import FitResult
 from . import blade
@@ -23,6 +24,10 @@ class PiecewiseResult:
     difference (wrapped) and the curvature difference.  ``blade``: per
     piece the blade checks that were asked for; ``failed_pieces``: indices
     of pieces that miss the tolerance or a blade limit.
+    ``stable``: per piece, True when it is a stable equilibrium with its end
+    points, end tangents and length held (§6, ``engine.continuous.stability``);
+    ``stability_margins`` the dimensionless margins behind it (> 0 stable).
+    Both are None per piece for a discrete chain (not computed).
     ``bisection_segments``: the piece count of §5's plain bisection (None
     if not computed); ``search_segments``: the count the greedy search and
     merging gave before the joint fit.  ``model``: "continuous", or
@@ -48,6 +53,8 @@ class PiecewiseResult:
     hold_ends: bool
     limits: Any = None
     model: str = "continuous"
+    stable: List[Optional[bool]] = dataclasses.field(default_factory=list)
+    stability_margins: List[Optional[float]] = dataclasses.field(default_factory=list)
 
     @property
     def elastica(self):
@@ -82,6 +89,8 @@ class PiecewiseResult:
             "search_segments": int(self.search_segments),
             "single_fits": int(self.single_fits),
             "hold_ends": bool(self.hold_ends),
+            "stable": list(self.stable),
+            "stability_margins": list(self.stability_margins),
         })
 
 
@@ -134,7 +143,7 @@ def assemble(outcome, cands, pts, owner, dist, dev, *, closed, continuity, limit
     # canonical parameters at output only; the joint fit's own pieces stay as they are
     pieces = [to_input_units(p, centre, scale).canonical() for p in outcome.pieces]
     real_pts = centre + scale * pts
-    segments, rows, checks_all, failed = [], [], [], []
+    segments, rows, checks_all, failed, margins = [], [], [], [], []
     for i, piece in enumerate(pieces):
         mine = owner == i
         if not mine.any():
@@ -163,7 +172,8 @@ def assemble(outcome, cands, pts, owner, dist, dev, *, closed, continuity, limit
             constraint_residuals={"joint_fit_violation": float(outcome.violation)},
             residuals={}, start=None if start is None else to_input_units(start, centre, scale),
             model="continuous", length=length, fix_endpoints=True, fix_tangents=continuity != "G0"))
-        rows.append(segment_row(i, piece, kmax, inflect, deviation, checks))
+        margins.append(stability.margin(piece))
+        rows.append(segment_row(i, piece, kmax, inflect, deviation, checks, margins[-1]))
         checks_all.append(checks)
     limit_cols = ["meets_" + k for k in (checks_all[0] if checks_all else {})]
     table = SegmentTable(rows, limit_cols)
@@ -188,5 +198,6 @@ def assemble(outcome, cands, pts, owner, dist, dev, *, closed, continuity, limit
         continuity=continuity, closed=bool(closed), converged=converged, message=message,
         table=table, joins=joins, blade=checks_all, failed_pieces=failed,
         bisection_segments=bisection_count, search_segments=int(greedy_count),
-        single_fits=int(fits), hold_ends=bool(hold_ends), limits=limits)
+        single_fits=int(fits), hold_ends=bool(hold_ends), limits=limits,
+        stable=[m > stability.STABLE_MARGIN for m in margins], stability_margins=margins)
 

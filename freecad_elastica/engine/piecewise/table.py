@@ -5,7 +5,11 @@ degrees, the end angle unwrapped relative to the start so that the turning
 of the piece reads off directly), length, the seven parameters
 (k, s0, ℓ, S, φ, x0, y0) of §2.2, the maximum |curvature| and its bend
 radius, whether the piece has an inflection inside, its maximum deviation
-from the input, and one ``meets_*`` column per blade limit that was set.
+from the input, whether the piece with its ends, end tangents and length
+held is a stable equilibrium (``stable``, §6) and the dimensionless margin
+of that verdict (``stability_margin``, the smallest eigenvalue of the second
+variation times L²/π²: see ``engine.continuous.stability``), and one
+``meets_*`` column per blade limit that was set.
 
 Strict JSON (no NaN / Infinity tokens): the ``kind`` column says what the
 piece is — "elastica" (0 < k < ∞), "line" (k = 0) or "arc" (a circular
@@ -21,6 +25,8 @@ A chain of discrete elastica (``discrete_chain``) has its own columns,
 ``DISCRETE_COLUMNS``: kind "discrete", the vertex count N, the seven
 parameters (x0, y0, h, φ, z, q, k) of (3.21), and for the angles the
 vertex tangents θ₀, θ_{N−1} of (3.20) (see :func:`discrete_segment_row`).
+Its ``stable`` and ``stability_margin`` are null: the criterion is the
+continuous one's, a discrete chain's own second variation is not computed.
 """
 
 import csv
@@ -30,13 +36,16 @@ import math
 
 import numpy as np
 
+from ..continuous import stability
+
 COLUMNS = ("index", "kind", "start_x", "start_y", "end_x", "end_y", "start_angle", "end_angle",
            "start_angle_deg", "end_angle_deg", "length", "k", "s0", "ell", "S", "phi", "x0",
-           "y0", "max_curvature", "min_bend_radius", "inflection", "max_deviation")
+           "y0", "max_curvature", "min_bend_radius", "inflection", "max_deviation", "stable",
+           "stability_margin")
 DISCRETE_COLUMNS = ("index", "kind", "N", "start_x", "start_y", "end_x", "end_y", "start_angle",
                     "end_angle", "start_angle_deg", "end_angle_deg", "length", "x0", "y0", "h",
                     "phi", "z", "q", "k", "max_curvature", "min_bend_radius", "inflection",
-                    "max_deviation")
+                    "max_deviation", "stable", "stability_margin")
 
 
 class SegmentTable:
@@ -98,8 +107,13 @@ def _cell(value):
     return "" if value is None else value
 
 
-def segment_row(index, piece, max_curvature, inflection, deviation, checks):
-    """One table row for ``piece`` (an Elastica in the input's units)."""
+def segment_row(index, piece, max_curvature, inflection, deviation, checks, margin=None):
+    """One table row for ``piece`` (an Elastica in the input's units).
+
+    ``margin``: its ``stability.margin`` if the caller has it (else computed here).
+    """
+    if margin is None:
+        margin = stability.margin(piece)
     p0, p1 = piece.points([0.0, 1.0])
     turning = np.unwrap(np.asarray(piece.tangent_angle(np.linspace(0.0, 1.0, 257)), dtype=float))
     a0 = float(piece.tangent_angle(0.0)[0])
@@ -116,6 +130,8 @@ def segment_row(index, piece, max_curvature, inflection, deviation, checks):
         "min_bend_radius": (1.0 / max_curvature) if max_curvature > 0 else None,
         "inflection": bool(inflection),
         "max_deviation": float(deviation),
+        "stable": bool(margin > stability.STABLE_MARGIN),
+        "stability_margin": float(margin),
     }
     for name in ("k", "s0", "ell", "S", "phi", "x0", "y0"):
         row[name] = float(getattr(piece, name))
@@ -148,6 +164,7 @@ def discrete_segment_row(index, piece, N, max_curvature, inflection, deviation, 
         "min_bend_radius": (1.0 / max_curvature) if max_curvature > 0 else None,
         "inflection": bool(inflection),
         "max_deviation": float(deviation),
+        "stable": None, "stability_margin": None,   # not computed for a discrete chain
     }
     for name, value in piece.to_dict().items():
         if name != "kind":
