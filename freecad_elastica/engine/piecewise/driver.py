@@ -67,7 +67,7 @@ from ..errors import ElasticaError
 from ..guard import public
 from ..inputs import (chord_arclength, clean_points, flag, is_closed, one_of, optional_callable,
                       optional_flag, optional_positive, positive, whole_in)
-from . import blade, bounds, refine, scatter, segmentation, transitions
+from . import blade, bounds, corner_chain, refine, scatter, segmentation, transitions
 from .geometry import local_frame
 from .joint_fit import Ends
 from .result import assemble
@@ -130,10 +130,11 @@ def _working_indices(s, closed, count):
         model=one_of("continuous", "discrete"), max_segments=whole_in(1, MAX_SEGMENTS),
         closed=optional_flag, hold_ends=flag, no_inflection=flag,
         max_curvature=optional_positive, max_length=optional_positive,
-        compare_bisection=flag, single_fit=optional_callable)
+        compare_bisection=flag, single_fit=optional_callable, corners=corner_chain.argument)
 def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max_segments=50,
                   closed=None, hold_ends=True, no_inflection=False, max_curvature=None,
-                  max_length=None, compare_bisection=True, single_fit=None, start=None):
+                  max_length=None, compare_bisection=True, single_fit=None, start=None,
+                  corners=None, _span_ends=None):
     """Fit a chain of elastica to ``points`` within ``tolerance`` (input units).
 
     ``continuity``: "G0" shared points, "G1" shared points and tangents,
@@ -159,7 +160,13 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     ``engine.continuous.fit.fit``).  ``start``: an earlier (continuous) result for
     this curve before a small edit: its joins and pieces are refitted to the new
     input at once (:mod:`.warm_chain`), and the full search runs only if that chain
-    misses the tolerance.  Returns a :class:`PiecewiseResult`.
+    misses the tolerance.  ``corners``: None detects the input's corners (tangent
+    discontinuities, :mod:`.corners`), a sequence of sample indices gives them, False
+    fits without; the curve is cut at the corners and each span fitted on its own, so
+    that a corner is a G0 join (:mod:`.corner_chain`; ``start`` is then not used).
+    The discrete model takes no corners (None means none there).
+    ``_span_ends`` is internal (a span's end kinds, from ``corner_chain``).
+    Returns a :class:`PiecewiseResult`.
     """
     if continuity not in CONTINUITIES:
         raise ElasticaError("continuity must be one of %s; got %r" % (", ".join(CONTINUITIES),
@@ -168,11 +175,14 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
         # the continuous chain first, then each piece as a discrete elastica (``discrete_chain``)
         from .discrete_chain import check_continuity, discretize
         check_continuity(continuity)  # G2 is refused before any fit runs
+        if corners not in (None, False):
+            raise ElasticaError("corners apply to the continuous model only; got corners=%r "
+                                "with model='discrete'" % (corners,))
         cont = fit_piecewise(points, tolerance, continuity=continuity, model="continuous",
                              max_segments=max_segments, closed=closed, hold_ends=hold_ends,
                              no_inflection=no_inflection, max_curvature=max_curvature,
                              max_length=max_length, compare_bisection=compare_bisection,
-                             single_fit=single_fit, start=start)
+                             single_fit=single_fit, start=start, corners=False)
         return discretize(cont, points, tolerance=tolerance, continuity=continuity)
     if model != "continuous":
         raise ElasticaError("the piecewise model must be 'continuous' or 'discrete'; got %r"
@@ -212,6 +222,19 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             "max_length %g needs at least %d pieces on this curve of length %.6g, more than "
             "max_segments = %d" % (limits.max_length, math.ceil(L / limits.max_length), L,
                                    max_segments))
+    if corners is not False and _span_ends is None:
+        rows = corner_chain.find(points, arr, closed, corners)
+        if rows:
+            def fit_span(pts, ends, budget):
+                return fit_piecewise(
+                    pts, tol, continuity=continuity, max_segments=budget, closed=False,
+                    hold_ends=hold_ends, no_inflection=no_inflection,
+                    max_curvature=max_curvature, max_length=max_length,
+                    compare_bisection=compare_bisection, single_fit=single_fit,
+                    corners=False, _span_ends=ends)
+            return corner_chain.fit(points, arr, rows, closed=closed, fit_span=fit_span,
+                                    continuity=continuity, hold_ends=hold_ends,
+                                    max_segments=max_segments, tolerance=tol)
     centre = arr[:-1].mean(axis=0) if closed else arr.mean(axis=0)
     P = (arr - centre) / L
     s = s_full / L
@@ -234,12 +257,17 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     last = len(work) - 1
 
     ends = Ends()
-    if hold_ends and not closed:
+    kinds = _span_ends or ("end", "end")
+    if (hold_ends or _span_ends) and not closed:
         # G0 holds the end points only: its span verdicts hold no tangents either,
-        # and held end tangents there cost a piece (Fig. 10-like: 4 against 3)
-        hold_angles = continuity != "G0"
-        ends = Ends(P[0].copy(), float(angles[1][0]) if hold_angles else None,
-                    P[-1].copy(), float(angles[0][-1]) if hold_angles else None)
+        # and held end tangents there cost a piece (Fig. 10-like: 4 against 3);
+        # a span's end at a corner holds its point only (a G0 join, ``corner_chain``)
+        point = [kind == "corner" or hold_ends for kind in kinds]
+        angle = [kind == "end" and hold_ends and continuity != "G0" for kind in kinds]
+        ends = Ends(P[0].copy() if point[0] else None,
+                    float(angles[1][0]) if angle[0] else None,
+                    P[-1].copy() if point[1] else None,
+                    float(angles[0][-1]) if angle[1] else None)
     task = refine.Task(data_pts=P[:-1] if closed else P, work=work, closed=closed,
                        continuity=continuity, ends=ends, limits=limits_n, tol=tol_n,
                        budget=budget)

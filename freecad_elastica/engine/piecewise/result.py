@@ -28,7 +28,9 @@ class PiecewiseResult:
     merging gave before the joint fit.  ``model``: "continuous", or
     "discrete" for the chain of discrete elastica that ``discrete_chain``
     makes of a continuous one (its segments' ``.elastica`` are
-    ``DiscreteElastica``, their ``.points`` the N vertices).
+    ``DiscreteElastica``, their ``.points`` the N vertices).  ``corners``: the
+    sample indices (into the caller's points) where the chain has a corner, a G0
+    join (:mod:`.corner_chain`); empty for a curve fitted without corners.
     """
 
     segments: List[FitResult]
@@ -48,6 +50,7 @@ class PiecewiseResult:
     hold_ends: bool
     limits: Any = None
     model: str = "continuous"
+    corners: List[int] = dataclasses.field(default_factory=list)
 
     @property
     def elastica(self):
@@ -82,6 +85,7 @@ class PiecewiseResult:
             "search_segments": int(self.search_segments),
             "single_fits": int(self.single_fits),
             "hold_ends": bool(self.hold_ends),
+            "corners": [int(i) for i in self.corners],
         })
 
 

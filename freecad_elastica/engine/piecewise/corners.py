@@ -1,0 +1,142 @@
+"""Corners (tangent discontinuities) of a sampled curve.
+
+Criterion: at each sample, least-squares lines are fitted to the samples
+within arc length ``w`` before it and within ``w`` after it (the sample
+itself in both); its *turn* θ_w is the angle between the two one-sided
+directions.  The window is ``w = max(WINDOW_SAMPLES·h, WINDOW_NOISE·σ)``
+with the spacing h and the normal noise σ of :mod:`..noise_level`, so that
+it spans several samples and lies well above the noise scale (each line's
+direction is then good to a few degrees), and it is measured in arc length,
+not in samples.  A smooth curve of curvature κ turns θ_w ≈ κ·w, in
+proportion to the window; a corner of angle α keeps θ_w ≈ α as w → 0.  So a
+sample is a corner candidate when θ_w and θ_2w both reach ``ANGLE`` (25°)
+and so does the turn extrapolated to a zero window, 2·θ_w − θ_2w; of the
+candidates within ``w`` of each other only the one whose two lines fit best
+(the least residual) is kept, so one corner gives one index.  A smooth
+bend, however tight, whose turning is spread over more than about one
+window (a right-angle bend of radius r ≳ w) extrapolates to ≈ 0 and is
+*not* a corner; a bend that turns more than 25° within about one window is
+not resolved by the samples and *is* reported as a corner (on rounded boxes:
+r ≲ 0.85·w; denser or less noisy samples shrink w and resolve it).  Corners
+within ``2w`` of an open curve's ends, and the second of two corners less
+than ``w`` apart, are not reported: the windows must lie on the curve and on one side of the corner.
+"""
+
+import math
+
+import numpy as np
+
+from ..noise_level import noise_level
+
+#: the smallest turn (radians) counted as a corner
+ANGLE = math.radians(25.0)
+#: the window spans at least this many sample spacings ...
+WINDOW_SAMPLES = 6.0
+#: ... and at least this many times the normal noise σ
+WINDOW_NOISE = 30.0
+
+
+def window(arr):
+    """The detection window w (input units) of the ordered samples ``arr``."""
+    level = noise_level(arr)
+    steps = np.hypot(*np.diff(arr, axis=0).T)
+    h = level.spacing if level.spacing > 0 else float(np.median(steps))
+    return max(WINDOW_SAMPLES * h, WINDOW_NOISE * level.sigma)
+
+
+class _Sums:
+    """Prefix sums of x, y, x², y², xy: the covariance of any run of samples in O(1)."""
+
+    def __init__(self, xy):
+        x, y = xy[:, 0], xy[:, 1]
+        cols = np.column_stack([np.ones_like(x), x, y, x * x, y * y, x * y])
+        self.c = np.vstack([np.zeros(6), np.cumsum(cols, axis=0)])
+
+    def line(self, lo, hi, xy):
+        """Angle of the least-squares line through samples lo..hi (inclusive), oriented lo → hi,
+        and its residual (sum of squared distances to it)."""
+        S = self.c[hi + 1] - self.c[lo]
+        n, sx, sy, sxx, syy, sxy = S.T
+        cxx = sxx - sx * sx / n
+        cyy = syy - sy * sy / n
+        cxy = sxy - sx * sy / n
+        a = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)
+        chord = xy[hi] - xy[lo]
+        flip = np.cos(a) * chord[:, 0] + np.sin(a) * chord[:, 1] < 0
+        rest = 0.5 * (cxx + cyy) - np.hypot(0.5 * (cxx - cyy), cxy)
+        return np.where(flip, a + math.pi, a), np.maximum(rest, 0.0)
+
+
+def _turns(xy, s, centre, w):
+    """θ_w at the samples ``centre`` (unsigned, radians), the two lines' residual and whether
+    both windows fit."""
+    lo = np.searchsorted(s, s[centre] - w, side="left")
+    hi = np.searchsorted(s, s[centre] + w, side="right") - 1
+    ok = (s[centre] - s[0] >= w) & (s[-1] - s[centre] >= w)
+    lo = np.minimum(lo, centre - 2)     # at least three samples a side
+    hi = np.maximum(hi, centre + 2)
+    ok &= (lo >= 0) & (hi < len(s))
+    lo, hi = np.clip(lo, 0, len(s) - 1), np.clip(hi, 0, len(s) - 1)
+    sums = _Sums(xy)
+    before, r0 = sums.line(lo, centre, xy)
+    after, r1 = sums.line(centre, hi, xy)
+    d = np.angle(np.exp(1j * (after - before)))
+    return np.abs(d), r0 + r1, ok
+
+
+def turn_profile(arr, closed, w=None):
+    """(θ_w, θ_2w, residual_w, w) at every sample of ``arr`` (NaN where a window leaves an
+    open curve); residual_w: the sum of squared distances of the samples to their two lines."""
+    arr = np.asarray(arr, dtype=float)
+    if closed:
+        body = arr[:-1] if np.all(arr[-1] == arr[0]) else arr
+    else:
+        body = arr
+    n = len(body)
+    w = window(arr) if w is None else float(w)
+    if closed:
+        # periodic: three laps, the middle one measured
+        steps = np.hypot(*np.diff(np.vstack([body, body[:1]]), axis=0).T)
+        per = float(steps.sum())
+        if 4.0 * w >= per:
+            return np.zeros(n), np.zeros(n), np.zeros(n), w
+        xy = np.vstack([body, body, body])
+        s = np.concatenate([[0.0], np.cumsum(np.tile(steps, 3))[:-1]])
+        centre = np.arange(n, 2 * n)
+    else:
+        xy = body
+        s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(body, axis=0).T))])
+        centre = np.arange(n)
+    t1, res, ok1 = _turns(xy, s, centre, w)
+    t2, _, ok2 = _turns(xy, s, centre, 2.0 * w)
+    ok = ok1 & ok2
+    return np.where(ok, t1, np.nan), np.where(ok, t2, np.nan), res, w
+
+
+def detect(arr, closed, w=None):
+    """Sorted sample indices of the corners of ``arr`` (see the module docstring).
+
+    ``arr``: cleaned (n, 2) samples; a closed curve may repeat its first point last
+    (index n − 1 is then never reported: it is the corner at 0).
+    """
+    arr = np.asarray(arr, dtype=float)
+    t1, t2, res, w = turn_profile(arr, closed, w)
+    n = len(t1)
+    if n < 7:
+        return []
+    with np.errstate(invalid="ignore"):
+        cand = (t1 >= ANGLE) & (t2 >= ANGLE) & (2.0 * t1 - t2 >= ANGLE)
+    if not cand.any():
+        return []
+    body = arr[:n]
+    steps = np.hypot(*np.diff(np.vstack([body, body[:1]]) if closed else body, axis=0).T)
+    s = np.concatenate([[0.0], np.cumsum(steps)])
+    per = float(s[-1]) if closed else math.inf
+    # a corner's sample is where both one-sided lines fit best: a window straddling the
+    # corner bends, and near an acute corner the turn of such windows exceeds the corner's
+    kept = []
+    for i in np.flatnonzero(cand)[np.argsort(res[cand], kind="stable")]:
+        gap = [min(abs(s[i] - s[j]), per - abs(s[i] - s[j])) for j in kept]
+        if all(g > w for g in gap):
+            kept.append(int(i))
+    return sorted(kept)
