@@ -9,6 +9,7 @@ jump above ``JUMP`` (measured on the Bézier control polygons, not on samples).
 import math
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 #: a tangent jump (radians) between two Bézier segments above this is a true corner
 JUMP = math.radians(10.0)
@@ -140,3 +141,23 @@ def arcs_polygon(legs, n, noise=0.0, seed=0, closed=True):
     if closed:
         pts[-1] = pts[0]
     return pts, corners
+
+
+def near(found, truth, n, slack):
+    """Every true corner has one found within ``slack`` samples (cyclically over n), and
+    nothing else is found."""
+    if len(found) != len(truth):
+        return False
+    def gap(f, t):
+        return min(abs(f - t), n - abs(f - t))
+    return all(min(gap(f, t) for f in found) <= slack for t in truth) and \
+        all(min(gap(f, t) for t in truth) <= slack for f in found)
+
+
+def two_sided(res, pts):
+    """Largest input → chain and chain → input-polyline distance, measured here."""
+    from freecad_elastica.engine.discrete.fit import polyline_distances
+    dense = np.vstack([np.asarray(p.points(np.linspace(0.0, 1.0, 2000))) for p in res.elastica])
+    there = float(cKDTree(dense).query(pts)[0].max())
+    back = float(polyline_distances(dense, pts).max())
+    return max(there, back)

@@ -9,15 +9,17 @@ it spans several samples and lies well above the noise scale (each line's
 direction is then good to a few degrees), and it is measured in arc length,
 not in samples.  A smooth curve of curvature κ turns θ_w ≈ κ·w, in
 proportion to the window; a corner of angle α keeps θ_w ≈ α as w → 0.  So a
-sample is a corner candidate when θ_w and θ_2w both reach ``ANGLE`` (25°)
-and so does the turn extrapolated to a zero window, 2·θ_w − θ_2w; of the
+sample is a corner candidate when θ_w and θ_2w both reach ``ANGLE`` (25°),
+so does the turn extrapolated to a zero window, 2·θ_w − θ_2w, and doubling
+the window adds less than ``GROWTH`` − 1 (30 %) to the turn (a bend's
+doubles, a corner's barely moves); of the
 candidates within ``w`` of each other only the one whose two lines fit best
 (the least residual) is kept, so one corner gives one index.  A smooth
 bend, however tight, whose turning is spread over more than about one
-window (a right-angle bend of radius r ≳ w) extrapolates to ≈ 0 and is
-*not* a corner; a bend that turns more than 25° within about one window is
-not resolved by the samples and *is* reported as a corner (on rounded boxes:
-r ≲ 0.85·w; denser or less noisy samples shrink w and resolve it).  Corners
+window (a right-angle bend of radius r ≳ 1.1·w clean, r ≳ 2·w with noise of
+0.2 spacings) is *not* a corner; a bend that turns more than 25° within
+about one window (r ≲ 0.85·w) is not resolved by the samples and *is*
+reported as a corner (denser or less noisy samples shrink w and resolve it).  Corners
 within ``2w`` of an open curve's ends, and the second of two corners less
 than ``w`` apart, are not reported: the windows must lie on the curve and on one side of the corner.
 """
@@ -30,6 +32,8 @@ from ..noise_level import noise_level
 
 #: the smallest turn (radians) counted as a corner
 ANGLE = math.radians(25.0)
+#: θ_2w / θ_w below this: the turn does not grow with the window as a bend's would
+GROWTH = 1.3
 #: the window spans at least this many sample spacings ...
 WINDOW_SAMPLES = 6.0
 #: ... and at least this many times the normal noise σ
@@ -125,7 +129,7 @@ def detect(arr, closed, w=None):
     if n < 7:
         return []
     with np.errstate(invalid="ignore"):
-        cand = (t1 >= ANGLE) & (t2 >= ANGLE) & (2.0 * t1 - t2 >= ANGLE)
+        cand = (t1 >= ANGLE) & (t2 >= ANGLE) & (2.0 * t1 - t2 >= ANGLE) & (t2 <= GROWTH * t1)
     if not cand.any():
         return []
     body = arr[:n]
