@@ -161,6 +161,18 @@ def test_closed_d_shape(continuity):
     assert "end_join" in res.table.to_csv().splitlines()[0]
 
 
+def test_teardrop_one_corner_one_span():
+    # two tangents from an apex to a circle of radius 20: the loop's only corner (120° turn)
+    # is the seam, and the one span runs from it round to it
+    r = 20.0
+    legs = [(r * math.sqrt(3), 0.0, 0.0), (r * 4 * math.pi / 3, 1 / r, 0.0),
+            (r * math.sqrt(3), 0.0, 2 * math.pi / 3)]
+    pts, truth = arcs_polygon(legs, 200)
+    res = fit_piecewise(pts, 0.3, continuity="G1")
+    check_chain(res, pts, truth, slack=0)
+    assert res.corners == [0] and res.joins[-1]["kind"] == "corner"
+
+
 def test_glyph_s_outer_contour():
     (pts, truth), = [c for c in glyph("S", 300 / 355)]
     res = fit_piecewise(pts, 1.0, continuity="G1")

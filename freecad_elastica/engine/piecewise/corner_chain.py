@@ -46,32 +46,40 @@ def argument(name, value):
     return out
 
 
-def caller_rows(points, arr_len):
-    """For each row of the cleaned array, the caller's index of its point (the driver drops
-    exact consecutive duplicates; a straight return added to close the curve maps to 0)."""
+def _kept(points):
+    """Which of the caller's points the driver keeps (it drops exact consecutive repeats)."""
     raw = np.asarray(as_point_array(points), dtype=float)
     keep = np.ones(len(raw), dtype=bool)
     keep[1:] = np.any(raw[1:] != raw[:-1], axis=1)
-    rows = np.flatnonzero(keep)
-    return np.concatenate([rows, np.zeros(max(arr_len - len(rows), 0), dtype=int)])[:arr_len], \
-        len(raw)
+    return keep
+
+
+def caller_rows(points, arr_len):
+    """For each row of the cleaned array, the caller's index of its point (a straight return
+    the driver added to close the curve maps to 0, the point it returns to)."""
+    rows = np.flatnonzero(_kept(points))
+    return np.concatenate([rows, np.zeros(max(arr_len - len(rows), 0), dtype=int)])[:arr_len]
 
 
 def to_rows(given, points, arr, closed):
-    """The caller's corner indices ``given`` as sorted rows of the cleaned ``arr`` (validated)."""
-    rows, n = caller_rows(points, len(arr))
+    """The caller's corner indices ``given`` as sorted rows of the cleaned ``arr`` (validated).
+
+    Negative indices count from the end; an open curve's first and last samples join
+    nothing and are dropped; on a closed curve the closing sample is its first.
+    """
+    keep = _kept(points)
+    n = len(keep)
     bad = [i for i in given if not -n <= i < n]
     if bad:
         raise ElasticaError("corners must be sample indices from 0 to %d (or negative from the "
                             "end); got %s" % (n - 1, show(bad)))
-    row_of = np.cumsum(np.concatenate([[True], np.any(np.diff(
-        np.asarray(as_point_array(points), dtype=float), axis=0) != 0, axis=1)])) - 1
+    row_of = np.cumsum(keep) - 1                 # a repeated point is its first copy's row
     out = set()
     for i in given:
         r = int(row_of[i % n])
         if closed:
-            out.add(r % (len(arr) - 1))          # the closing point is the first one
-        elif 0 < r < len(arr) - 1:               # an open curve's ends join nothing
+            out.add(r % (len(arr) - 1))
+        elif 0 < r < len(arr) - 1:
             out.add(r)
     return sorted(out)
 
@@ -125,7 +133,7 @@ def fit(points, arr, rows, *, closed, fit_span, continuity, hold_ends, max_segme
             raise ElasticaError("span %d (samples %d to %d, between corners): %s"
                                 % (j, a % (len(arr) - 1 if closed else len(arr)), b
                                    % (len(arr) - 1 if closed else len(arr)), exc)) from None
-    caller, _ = caller_rows(points, len(arr))
+    caller = caller_rows(points, len(arr))
     return assemble(results, parts, [int(caller[r]) for r in rows], closed=closed,
                     continuity=continuity, hold_ends=hold_ends, max_segments=max_segments,
                     tolerance=tolerance)
