@@ -120,8 +120,10 @@ def fit(points, arr, rows, *, closed, fit_span, continuity, hold_ends, max_segme
     """
     parts = spans(arr, rows, closed)
     if len(parts) > max_segments:
-        raise ElasticaError("%d corners cut the curve into %d spans, more than max_segments = %d"
-                            % (len(rows), len(parts), max_segments))
+        raise ElasticaError("tolerance %g could not be met within max_segments = %d pieces: %d "
+                            "corners cut the curve into %d spans of a piece at least; raise "
+                            "max_segments, or give the corners (or corners=False)"
+                            % (tolerance, max_segments, len(rows), len(parts)))
     results = []
     for j, (a, b, pts) in enumerate(parts):
         ends = ("corner" if closed or j > 0 else "end",
@@ -130,9 +132,11 @@ def fit(points, arr, rows, *, closed, fit_span, continuity, hold_ends, max_segme
         try:
             results.append(fit_span(_enough(pts), ends, budget))
         except ElasticaError as exc:
-            raise ElasticaError("span %d (samples %d to %d, between corners): %s"
-                                % (j, a % (len(arr) - 1 if closed else len(arr)), b
-                                   % (len(arr) - 1 if closed else len(arr)), exc)) from None
+            wrap = len(arr) - 1 if closed else len(arr)
+            raise ElasticaError("span %d of %d (samples %d to %d, cut at corners; %d of "
+                                "max_segments = %d pieces left for it): %s"
+                                % (j, len(parts), a % wrap, b % wrap, budget, max_segments,
+                                   exc)) from None
     caller = caller_rows(points, len(arr))
     return assemble(results, parts, [int(caller[r]) for r in rows], closed=closed,
                     continuity=continuity, hold_ends=hold_ends, max_segments=max_segments,

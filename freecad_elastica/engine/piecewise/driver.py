@@ -222,7 +222,18 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             "max_length %g needs at least %d pieces on this curve of length %.6g, more than "
             "max_segments = %d" % (limits.max_length, math.ceil(L / limits.max_length), L,
                                    max_segments))
+    centre = arr[:-1].mean(axis=0) if closed else arr.mean(axis=0)
+    P = (arr - centre) / L
+    s = s_full / L
+    tol_n = tol / L
+    limits_n = limits.scaled(L)
+
+    work = _working_indices(s, closed, WORK_POINTS)
+    # what the samples cannot support is refused before any fit (``bounds``, ``scatter``)
+    scatter.check(arr, tol, closed)
+    bounds.check_max_length(P[work], tol_n, closed, limits_n.max_length, scale=L, index=work)
     if corners is not False and _span_ends is None:
+        # after the whole input's refusals: each span is then fitted on its own
         rows = corner_chain.find(points, arr, closed, corners)
         if rows:
             def fit_span(pts, ends, budget):
@@ -235,16 +246,6 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             return corner_chain.fit(points, arr, rows, closed=closed, fit_span=fit_span,
                                     continuity=continuity, hold_ends=hold_ends,
                                     max_segments=max_segments, tolerance=tol)
-    centre = arr[:-1].mean(axis=0) if closed else arr.mean(axis=0)
-    P = (arr - centre) / L
-    s = s_full / L
-    tol_n = tol / L
-    limits_n = limits.scaled(L)
-
-    work = _working_indices(s, closed, WORK_POINTS)
-    # what the samples cannot support is refused before any fit (``bounds``, ``scatter``)
-    scatter.check(arr, tol, closed)
-    bounds.check_max_length(P[work], tol_n, closed, limits_n.max_length, scale=L, index=work)
     budget = bounds.Budget(max_segments)
     before = np.array([local_frame(P, s, int(i), closed, side=-1) for i in work])
     after = np.array([local_frame(P, s, int(i), closed, side=1) for i in work])
