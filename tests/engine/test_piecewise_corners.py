@@ -151,6 +151,15 @@ def test_two_arcs_at_a_right_angle():
     assert np.allclose(np.asarray(res.elastica[-1].points([1.0]))[0], pts[-1], atol=1e-9)
 
 
+def test_free_ends_keep_the_corner_held():
+    # hold_ends=False frees the open curve's ends, never a corner's point
+    pts, truth = arcs_polygon([(40.0, 1 / 40.0, math.pi / 2), (40.0, -1 / 30.0, 0.0)], 120,
+                              closed=False)
+    res = fit_piecewise(pts, 0.5, continuity="G1", hold_ends=False, corners=np.array(truth))
+    check_chain(res, pts, truth, slack=0)
+    assert not res.hold_ends
+
+
 @pytest.mark.parametrize("continuity", ["G1", "G2"])
 def test_closed_d_shape(continuity):
     pts, truth = arcs_polygon(D_LEGS, 200)
