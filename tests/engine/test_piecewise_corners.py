@@ -60,6 +60,12 @@ def test_detection_on_glyph_contours(char, density):
         assert near(found, truth, len(pts) - 1, slack=1), (char, found, truth)
 
 
+def test_detection_far_from_the_origin_with_many_samples():
+    # the line fits work in coordinates relative to each sample: no precision lost to size
+    pts, truth = arcs_polygon(D_LEGS, 200_000)
+    assert corners.detect(pts + 1e6, True) == truth
+
+
 @pytest.mark.parametrize("make,closed", [(fig10_points, False), (closed_points, True),
                                          (stadium_points, True), (rounded_box_points, True),
                                          (circle_points, True)])

@@ -48,27 +48,36 @@ def window(arr):
     return max(WINDOW_SAMPLES * h, WINDOW_NOISE * level.sigma)
 
 
-class _Sums:
-    """Prefix sums of x, y, x², y², xy: the covariance of any run of samples in O(1)."""
+#: window samples gathered at once (bounds the memory of the line fits)
+CHUNK = 1 << 21
 
-    def __init__(self, xy):
-        x, y = xy[:, 0], xy[:, 1]
-        cols = np.column_stack([np.ones_like(x), x, y, x * x, y * y, x * y])
-        self.c = np.vstack([np.zeros(6), np.cumsum(cols, axis=0)])
 
-    def line(self, lo, hi, xy):
-        """Angle of the least-squares line through samples lo..hi (inclusive), oriented lo → hi,
-        and its residual (sum of squared distances to it)."""
-        S = self.c[hi + 1] - self.c[lo]
-        n, sx, sy, sxx, syy, sxy = S.T
-        cxx = sxx - sx * sx / n
-        cyy = syy - sy * sy / n
-        cxy = sxy - sx * sy / n
-        a = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)
-        chord = xy[hi] - xy[lo]
-        flip = np.cos(a) * chord[:, 0] + np.sin(a) * chord[:, 1] < 0
-        rest = 0.5 * (cxx + cyy) - np.hypot(0.5 * (cxx - cyy), cxy)
-        return np.where(flip, a + math.pi, a), np.maximum(rest, 0.0)
+def _lines(xy, lo, hi, origin):
+    """Angles of the least-squares lines through samples lo_i..hi_i (inclusive), oriented
+    lo → hi, and their residuals (sums of squared distances).  Coordinates are taken
+    relative to sample ``origin_i``, so that no precision is lost to the curve's size."""
+    count = hi - lo + 1
+    m = int(count.max())
+    angle, rest = np.empty(len(lo)), np.empty(len(lo))
+    step = max(CHUNK // m, 1)
+    for a in range(0, len(lo), step):
+        sl = slice(a, a + step)
+        idx = lo[sl, None] + np.arange(m)[None, :]
+        mask = idx <= hi[sl, None]
+        d = xy[np.minimum(idx, len(xy) - 1)] - xy[origin[sl], None, :]
+        d = np.where(mask[:, :, None], d, 0.0)
+        n = count[sl]
+        mean = d.sum(axis=1) / n[:, None]
+        c = np.where(mask[:, :, None], d - mean[:, None, :], 0.0)
+        cxx = np.sum(c[:, :, 0] ** 2, axis=1)
+        cyy = np.sum(c[:, :, 1] ** 2, axis=1)
+        cxy = np.sum(c[:, :, 0] * c[:, :, 1], axis=1)
+        th = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)
+        chord = xy[hi[sl]] - xy[lo[sl]]
+        flip = np.cos(th) * chord[:, 0] + np.sin(th) * chord[:, 1] < 0
+        angle[sl] = np.where(flip, th + math.pi, th)
+        rest[sl] = np.maximum(0.5 * (cxx + cyy) - np.hypot(0.5 * (cxx - cyy), cxy), 0.0)
+    return angle, rest
 
 
 def _turns(xy, s, centre, w):
@@ -81,9 +90,8 @@ def _turns(xy, s, centre, w):
     hi = np.maximum(hi, centre + 2)
     ok &= (lo >= 0) & (hi < len(s))
     lo, hi = np.clip(lo, 0, len(s) - 1), np.clip(hi, 0, len(s) - 1)
-    sums = _Sums(xy)
-    before, r0 = sums.line(lo, centre, xy)
-    after, r1 = sums.line(centre, hi, xy)
+    before, r0 = _lines(xy, lo, centre, centre)
+    after, r1 = _lines(xy, centre, hi, centre)
     d = np.angle(np.exp(1j * (after - before)))
     return np.abs(d), r0 + r1, ok
 
