@@ -108,14 +108,16 @@ def test_a_bend_far_below_the_window_is_a_corner():
 # ----------------------------------------------------------------------------- fits
 
 def end_gaps(res):
-    """(point gap, |tangent jump| in degrees, kind) at every join, from the pieces' ends."""
+    """(point gap, |tangent jump| in degrees, kind, |curvature jump|) at every join, from the
+    pieces' ends."""
     out, m = [], len(res.elastica)
     for i in range(m if res.closed else m - 1):
         a, b = res.elastica[i], res.elastica[(i + 1) % m]
         gap = float(np.hypot(*(np.asarray(a.points([1.0]))[0] - np.asarray(b.points([0.0]))[0])))
         jump = math.remainder(float(a.tangent_angle(1.0)[0]) - float(b.tangent_angle(0.0)[0]),
                               2 * math.pi)
-        out.append((gap, abs(math.degrees(jump)), res.table.rows[i]["end_join"]))
+        dk = abs(float(a.curvature(1.0)[0]) - float(b.curvature(0.0)[0]))
+        out.append((gap, abs(math.degrees(jump)), res.table.rows[i]["end_join"], dk))
     return out
 
 
@@ -132,12 +134,13 @@ def check_chain(res, pts, truth, continuity="G1", slack=1, free=()):
     assert ends.count("corner") == len(truth)
     at = [int(np.argmin(np.hypot(*(pts - np.asarray(res.elastica[i].points([1.0]))[0]).T)))
           for i in range(len(joins))]
-    for (gap, jump, kind), where in zip(joins, at):
+    for (gap, jump, kind, dk), where in zip(joins, at):
         assert gap < 1e-6, joins
         if kind == "corner":
             assert where in free or jump > 20.0, joins   # the tangent is free: the corner is kept
         elif continuity != "G0":
             assert jump < 1e-4, joins          # G1 / G2 inside a span
+            assert continuity != "G2" or dk < 1e-6, joins
     # each corner join sits on its corner sample
     for i, kind in enumerate(ends):
         if kind == "corner":
