@@ -141,11 +141,12 @@ def check_chain(res, pts, truth, continuity="G1", slack=1, free=()):
         elif continuity != "G0":
             assert jump < 1e-4, joins          # G1 / G2 inside a span
             assert continuity != "G2" or dk < 1e-6, joins
-    # each corner join sits on its corner sample
+    # each corner join sits at its corner: the sample, or the vertex within a step of it
+    step = float(np.max(np.hypot(*np.diff(pts, axis=0).T)))
     for i, kind in enumerate(ends):
         if kind == "corner":
             end = np.asarray(res.elastica[i].points([1.0]))[0]
-            assert float(np.min(np.hypot(*(pts[res.corners] - end).T))) < 1e-6
+            assert float(np.min(np.hypot(*(pts[res.corners] - end).T))) <= step
     if not res.closed:
         assert ends[-1] == "end"
 
@@ -155,6 +156,10 @@ def test_two_arcs_at_a_right_angle():
                               closed=False)
     res = fit_piecewise(pts, 0.5, continuity="G1")
     check_chain(res, pts, truth)
+    # the corner lies between samples 99 and 100: the join is the true corner, not a sample
+    corner = np.array([40.0 * math.sin(1.5), 40.0 - 40.0 * math.cos(1.5)])
+    assert float(np.hypot(*(np.asarray(res.elastica[0].points([1.0]))[0] - corner))) < 0.05
+    assert len(res) == 2            # one arc a side
     # the held ends of the open curve are the input's ends
     assert np.allclose(np.asarray(res.elastica[0].points([0.0]))[0], pts[0], atol=1e-9)
     assert np.allclose(np.asarray(res.elastica[-1].points([1.0]))[0], pts[-1], atol=1e-9)
@@ -205,6 +210,9 @@ def test_given_corners_are_used():
     res = fit_piecewise(pts, 0.5, continuity="G1", corners=given)
     assert res.corners == sorted(given)
     check_chain(res, pts, sorted(given), free=(150,), slack=0)
+    # where the curve is smooth the lines before and after do not meet: the sample is the join
+    assert any(np.allclose(np.asarray(p.points([1.0]))[0], pts[150], atol=1e-9)
+               for p in res.elastica)
 
 
 def test_corner_indices_are_the_callers_with_repeated_points():

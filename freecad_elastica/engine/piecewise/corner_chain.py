@@ -5,24 +5,39 @@ at the corner samples into spans: an open curve from its start to the first
 corner, corner to corner, the last corner to its end; a closed curve from
 corner to corner round the loop (the seam at its first corner; one corner
 gives one span from it back to it).  Each span is an open ``fit_piecewise``
-call with the asked continuity inside it; its ends at corners hold the
-corner sample's point but not a tangent (a G0 join), its ends at the ends of
-an open curve are held as ``hold_ends`` asks.  The spans' pieces, tables,
+call with the asked continuity inside it; its ends at corners hold a point
+but not a tangent (a G0 join), its ends at the ends of an open curve are held
+as ``hold_ends`` asks.  The point held at a corner is its *vertex*, where the
+lines through the samples on either side meet (:func:`.corners.vertex`), when
+that lies within the tolerance of the input polyline: samples equal in arc
+length rarely fall on a corner, and a span that ends on a sample a little
+past it must turn round that bit of the next edge (the crossbar of an "H" at
+0.25 mm: 16 pieces and a failed joint fit, against 12 straight pieces through
+the vertices).  Each piece's deviation is measured two-sided against the whole
+input (its nearest samples, and its points against the input polyline); if
+the chain through the vertices misses the tolerance so measured, the spans are
+fitted again with the corner samples as their ends.  The spans' pieces, tables,
 deviations and verdicts are put together in one :class:`PiecewiseResult`
 whose ``corners`` are the caller's sample indices and whose table has an
 ``end_join`` column: the join at each piece's end, "corner", the asked
 continuity, or "end" (an open curve's last piece).
 """
 
+import dataclasses
+
 import numpy as np
 
 from ..errors import ElasticaError
 from ..inputs import MIN_POINTS, as_point_array, show
 from . import corners as detection
+from .geometry import assign_to_chain, piece_to_input, polyline_distance
 from .result import PiecewiseResult, join_residuals
 from .table import SegmentTable
 
 JOIN_COLUMN = "end_join"
+#: a corner's vertex replaces its sample as the spans' end when it lies within this part of
+#: the tolerance of the input polyline (the chain then passes that far from the samples' chord)
+VERTEX_SHARE = 1.0
 
 
 def argument(name, value):
@@ -91,17 +106,63 @@ def find(points, arr, closed, given):
     return to_rows(given, points, arr, closed)
 
 
-def spans(arr, rows, closed):
-    """[(first row, last row, samples)] from corner to corner (rows may pass the seam)."""
+def spans(arr, rows, closed, tolerance=None):
+    """[(first row, last row, samples to fit)] from corner to corner (rows may pass the
+    seam).
+
+    With a ``tolerance``, a span's end at a corner is the corner's vertex where
+    :func:`.corners.vertex` finds one within ``VERTEX_SHARE`` of the tolerance of the input
+    polyline (the corner sample then goes to the span on its side), else the sample.
+    """
     n = len(arr)
+    corner_at = {r: _vertex(arr, r, closed, tolerance) for r in rows}
     if closed:
         body = arr[:-1]
         m = len(body)
         cuts = list(rows) + [rows[0] + m]
         loop = np.vstack([body, body, body[:1]])
-        return [(a, b, loop[a:b + 1]) for a, b in zip(cuts[:-1], cuts[1:])]
-    cuts = [0] + list(rows) + [n - 1]
-    return [(a, b, arr[a:b + 1]) for a, b in zip(cuts[:-1], cuts[1:])]
+    else:
+        cuts, loop, m = [0] + list(rows) + [n - 1], arr, n
+    out = []
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        pts = loop[a:b + 1]
+        head, tail = corner_at.get(a % m), corner_at.get(b % m)
+        if head is not None:
+            pts = np.vstack([head[0], pts if head[1] > 0 else pts[1:]])
+        if tail is not None:
+            pts = np.vstack([pts if tail[1] < 0 else pts[:-1], tail[0]])
+        out.append((a, b, pts))
+    return out
+
+
+def _vertex(arr, r, closed, tolerance):
+    """The corner vertex at row ``r`` (:func:`.corners.vertex`) if it lies within
+    ``VERTEX_SHARE`` · ``tolerance`` of the input polyline, else None."""
+    if tolerance is None:
+        return None
+    found = detection.vertex(arr, r, closed)
+    if found is None:
+        return None
+    body = arr[:-1] if closed else arr
+    near = body[np.arange(r - 1, r + 2) % len(body)]
+    if float(polyline_distance(found[0][None, :], near)[0]) > VERTEX_SHARE * tolerance:
+        return None
+    return found
+
+
+def _measured(results, arr, closed):
+    """Per span, the two-sided deviation of each piece from the whole input ``arr``: the
+    samples nearest to it, and its own points against the input polyline."""
+    pieces = [p for res in results for p in res.elastica]
+    data = arr[:-1] if closed else arr
+    owner, _, dist = assign_to_chain(pieces, data, closed)
+    dev = [max(float(np.max(dist[owner == i])) if np.any(owner == i) else 0.0,
+               piece_to_input(piece, arr)) for i, piece in enumerate(pieces)]
+    out, k = [], 0
+    for res in results:
+        out.append(dev[k:k + len(res)])
+        k += len(res)
+    return out
 
 
 def _enough(pts):
@@ -124,28 +185,41 @@ def fit(points, arr, rows, *, closed, fit_span, continuity, hold_ends, max_segme
                             "corners cut the curve into %d spans of a piece at least; raise "
                             "max_segments, or give the corners (or corners=False)"
                             % (tolerance, max_segments, len(rows), len(parts)))
-    results = []
-    for j, (a, b, pts) in enumerate(parts):
-        ends = ("corner" if closed or j > 0 else "end",
-                "corner" if closed or j < len(parts) - 1 else "end")
-        budget = max_segments - (len(parts) - 1)
-        try:
-            results.append(fit_span(_enough(pts), ends, budget))
-        except ElasticaError as exc:
-            wrap = len(arr) - 1 if closed else len(arr)
-            raise ElasticaError("span %d of %d (samples %d to %d, cut at corners; %d of "
-                                "max_segments = %d pieces left for it): %s"
-                                % (j, len(parts), a % wrap, b % wrap, budget, max_segments,
-                                   exc)) from None
+    # through the corners' vertices first; if that chain misses the tolerance against the
+    # input samples, again with the corner samples as the spans' ends
+    for share in (tolerance, None):
+        parts = spans(arr, rows, closed, share)
+        results = [_fit_one(j, part, parts, arr, closed, fit_span, max_segments)
+                   for j, part in enumerate(parts)]
+        measured = _measured(results, arr, closed)
+        if share is None or max(max(m) for m in measured) <= tolerance:
+            break
     caller = caller_rows(points, len(arr))
-    return assemble(results, parts, [int(caller[r]) for r in rows], closed=closed,
+    return assemble(results, measured, [int(caller[r]) for r in rows], closed=closed,
                     continuity=continuity, hold_ends=hold_ends, max_segments=max_segments,
                     tolerance=tolerance)
 
 
-def assemble(results, parts, corner_indices, *, closed, continuity, hold_ends, max_segments,
+def _fit_one(j, part, parts, arr, closed, fit_span, max_segments):
+    """The ``fit_piecewise`` result of span ``j``; its refusal names the span."""
+    a, b, pts = part
+    ends = ("corner" if closed or j > 0 else "end",
+            "corner" if closed or j < len(parts) - 1 else "end")
+    budget = max_segments - (len(parts) - 1)
+    try:
+        return fit_span(_enough(pts), ends, budget)
+    except ElasticaError as exc:
+        wrap = len(arr) - 1 if closed else len(arr)
+        raise ElasticaError("span %d of %d (samples %d to %d, cut at corners; %d of "
+                            "max_segments = %d pieces left for it): %s"
+                            % (j, len(parts), a % wrap, b % wrap, budget, max_segments,
+                               exc)) from None
+
+
+def assemble(results, measured, corner_indices, *, closed, continuity, hold_ends, max_segments,
              tolerance):
-    """One :class:`PiecewiseResult` of the span results (pieces in order along the curve)."""
+    """One :class:`PiecewiseResult` of the span results (pieces in order along the curve),
+    each piece's deviation the one ``measured`` against the input samples of its span."""
     segments, rows, blade_checks, failed, kinds, joins_kind = [], [], [], [], [], []
     for j, res in enumerate(results):
         last_span = j == len(results) - 1
@@ -154,13 +228,16 @@ def assemble(results, parts, corner_indices, *, closed, continuity, hold_ends, m
             end = "corner" if i == len(res.segments) - 1 else continuity
             if end == "corner" and last_span and not closed:
                 end = "end"
-            row = dict(res.table.rows[i], index=k)
+            dev = measured[j][i]
+            ok = dev <= tolerance and all(res.blade[i].values())
+            row = dict(res.table.rows[i], index=k, max_deviation=dev)
             row[JOIN_COLUMN] = end
             rows.append(row)
-            segments.append(seg)
+            segments.append(dataclasses.replace(seg, max_distance=dev,
+                                                converged=bool(seg.converged and ok)))
             blade_checks.append(res.blade[i])
             kinds.append(end)
-            if i in res.failed_pieces:
+            if not ok:
                 failed.append(k)
     pieces = [seg.elastica for seg in segments]
     joins = join_residuals(pieces, closed)
@@ -170,9 +247,9 @@ def assemble(results, parts, corner_indices, *, closed, continuity, hold_ends, m
     columns = [c for c in first.table.columns if not c.startswith("meets_")]
     limit_cols = [c for c in first.table.columns if c.startswith("meets_")]
     table = SegmentTable(rows, [JOIN_COLUMN] + limit_cols, columns=columns)
-    max_distance = max(r.max_distance for r in results)
+    max_distance = max(seg.max_distance for seg in segments)
     over = len(segments) > max_segments
-    converged = all(r.converged for r in results) and not over
+    converged = all(r.converged for r in results) and not failed and not over
     spans_text = "%d corner%s, %d span%s" % (len(corner_indices), "" if len(corner_indices) == 1
                                               else "s", len(results), "" if len(results) == 1
                                               else "s")
@@ -181,6 +258,9 @@ def assemble(results, parts, corner_indices, *, closed, continuity, hold_ends, m
             len(segments), tolerance, max_distance, spans_text)
     else:
         why = ["span %d: %s" % (j, r.message) for j, r in enumerate(results) if not r.converged]
+        why += ["piece %d misses the tolerance against the input (deviation %.3g)"
+                % (k, segments[k].max_distance) for k in failed
+                if segments[k].max_distance > tolerance]
         if over:
             why.append("%d pieces, more than max_segments = %d" % (len(segments), max_segments))
         message = "%s; %s" % (spans_text, "; ".join(why))

@@ -152,3 +152,42 @@ def detect(arr, closed, w=None):
         if all(g > w for g in gap):
             kept.append(int(i))
     return sorted(kept)
+
+
+#: samples on each side of a corner whose line gives its vertex
+VERTEX_SAMPLES = 4
+
+
+def vertex(arr, i, closed):
+    """(point, side) of the corner at sample ``i``: where the lines through the
+    ``VERTEX_SAMPLES`` samples before and after it meet, and the side (−1 before, +1
+    after) whose line sample i lies nearer.  Equal arc-length samples rarely fall on a
+    corner: the vertex is the corner itself, so that neither span has to turn round
+    the bit of the other edge that its end sample would hold.  None when the lines
+    do not meet within a sample step of sample i (noise, a curved side): keep the sample.
+    """
+    body = arr[:-1] if closed else arr
+    n, k = len(body), VERTEX_SAMPLES
+    if not closed and (i - k < 0 or i + k >= n):
+        return None
+    take = lambda idx: body[np.asarray(idx) % n]  # noqa: E731 - a periodic gather
+    before, after = take(range(i - k, i)), take(range(i + 1, i + k + 1))
+    p = body[i]
+    lines = []
+    for pts in (before, after):
+        c = pts.mean(axis=0)
+        _, _, vt = np.linalg.svd(pts - c)
+        lines.append((c, vt[0]))
+    (c0, d0), (c1, d1) = lines
+    det = d0[0] * (-d1[1]) - d0[1] * (-d1[0])
+    if abs(det) < math.sin(ANGLE / 2):
+        return None
+    rhs = c1 - c0
+    u = (rhs[0] * (-d1[1]) - rhs[1] * (-d1[0])) / det
+    v_pt = c0 + u * d0
+    step = max(float(np.hypot(*(p - take(i - 1)))), float(np.hypot(*(take(i + 1) - p))))
+    if not float(np.hypot(*(v_pt - p))) <= step:
+        return None
+    off = [abs(float((p - c)[0] * d[1] - (p - c)[1] * d[0])) for c, d in lines]
+    return v_pt, (-1 if off[0] <= off[1] else 1)
+
