@@ -187,12 +187,13 @@ def fit(points, arr, rows, *, closed, fit_span, continuity, hold_ends, max_segme
                             % (tolerance, max_segments, len(rows), len(parts)))
     # through the corners' vertices first; if that chain misses the tolerance against the
     # input samples, again with the corner samples as the spans' ends
-    for share in (tolerance, None):
+    vertices = any(_vertex(arr, r, closed, tolerance) is not None for r in rows)
+    for share in ((tolerance, None) if vertices else (None,)):
         parts = spans(arr, rows, closed, share)
         results = [_fit_one(j, part, parts, arr, closed, fit_span, max_segments)
                    for j, part in enumerate(parts)]
         measured = _measured(results, arr, closed)
-        if share is None or max(max(m) for m in measured) <= tolerance:
+        if max(max(m) for m in measured) <= tolerance:
             break
     caller = caller_rows(points, len(arr))
     return assemble(results, measured, [int(caller[r]) for r in rows], closed=closed,
