@@ -25,7 +25,8 @@ expected to need.  That expectation is the count of circles and cubics
 covering the working sample within the tolerance
 (``scatter.piece_estimate``: 9, 4, 3, 5 on the rounded box, stadium,
 Fig. 10-like and closed test curves, whose chains have 8, 4, 3, 4 pieces),
-at least ``LEAST_PIECES`` and at most ``max_segments``; with a blade limit,
+at least ``LEAST_PIECES`` and at most ``max_segments``; with a blade limit
+(or ``stable_only``),
 which can force any number of pieces and makes each verdict dearer, it is
 ``max_segments``.  G2 gets ``G2_WORK`` times as much (transition pieces,
 and chain fits that also match curvatures).  Measured on the piecewise
@@ -108,7 +109,7 @@ def expected_pieces(pts, tol, closed, limits):
 
     ``pts``, ``tol`` and ``limits`` in the driver's units (unit length).
     """
-    if limits.active:
+    if limits.active or limits.stable_only:
         return None
     return piece_estimate(pts, tol, closed)
 

@@ -67,7 +67,7 @@ from ..errors import ElasticaError
 from ..guard import public
 from ..inputs import (chord_arclength, clean_points, flag, is_closed, one_of, optional_callable,
                       optional_flag, optional_positive, positive, whole_in)
-from . import blade, bounds, refine, scatter, segmentation, transitions
+from . import blade, bounds, corner_chain, refine, scatter, segmentation, transitions
 from .geometry import local_frame
 from .joint_fit import Ends
 from .result import assemble
@@ -130,11 +130,12 @@ def _working_indices(s, closed, count):
         model=one_of("continuous", "discrete"), max_segments=whole_in(1, MAX_SEGMENTS),
         closed=optional_flag, hold_ends=flag, no_inflection=flag,
         max_curvature=optional_positive, max_length=optional_positive,
-        compare_bisection=flag, single_fit=optional_callable, stable_only=flag)
+        compare_bisection=flag, single_fit=optional_callable, stable_only=flag,
+        corners=corner_chain.argument)
 def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max_segments=50,
                   closed=None, hold_ends=True, no_inflection=False, max_curvature=None,
                   max_length=None, compare_bisection=True, single_fit=None, start=None,
-                  stable_only=False):
+                  stable_only=False, corners=None, _span_ends=None, _budget=None):
     """Fit a chain of elastica to ``points`` within ``tolerance`` (input units).
 
     ``continuity``: "G0" shared points, "G1" shared points and tangents,
@@ -166,6 +167,13 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     whatever this option): the search prefers stable spans and an unstable piece
     is split in its middle, as one longer than ``max_length`` is, until all are
     stable or ``max_segments`` is reached (the message then names the pieces).
+    ``corners``: None detects the input's corners (tangent
+    discontinuities, :mod:`.corners`), a sequence of sample indices gives them, False
+    fits without; the curve is cut at the corners and each span fitted on its own, so
+    that a corner is a G0 join (:mod:`.corner_chain`; ``start`` is then not used).
+    The discrete model takes no corners (None means none there).
+    ``_span_ends`` and ``_budget`` are internal (a span's end kinds, and the work budget
+    the spans of one input share, from ``corner_chain``).
     Returns a :class:`PiecewiseResult`.
     """
     if continuity not in CONTINUITIES:
@@ -175,11 +183,15 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
         # the continuous chain first, then each piece as a discrete elastica (``discrete_chain``)
         from .discrete_chain import check_continuity, discretize
         check_continuity(continuity)  # G2 is refused before any fit runs
+        if corners not in (None, False):
+            raise ElasticaError("corners apply to the continuous model only; got corners=%r "
+                                "with model='discrete'" % (corners,))
         cont = fit_piecewise(points, tolerance, continuity=continuity, model="continuous",
                              max_segments=max_segments, closed=closed, hold_ends=hold_ends,
                              no_inflection=no_inflection, max_curvature=max_curvature,
                              max_length=max_length, compare_bisection=compare_bisection,
-                             single_fit=single_fit, start=start, stable_only=stable_only)
+                             single_fit=single_fit, start=start, stable_only=stable_only,
+                             corners=False)
         return discretize(cont, points, tolerance=tolerance, continuity=continuity)
     if model != "continuous":
         raise ElasticaError("the piecewise model must be 'continuous' or 'discrete'; got %r"
@@ -229,8 +241,24 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     # what the samples cannot support is refused before any fit (``bounds``, ``scatter``)
     scatter.check(arr, tol, closed)
     bounds.check_max_length(P[work], tol_n, closed, limits_n.max_length, scale=L, index=work)
-    budget = bounds.Budget(max_segments, bounds.expected_pieces(P[work], tol_n, closed, limits_n),
-                           continuity)
+    # one budget for the whole input: the spans between corners share it
+    budget = _budget or bounds.Budget(
+        max_segments, bounds.expected_pieces(P[work], tol_n, closed, limits_n), continuity)
+    if corners is not False and _span_ends is None:
+        # after the whole input's refusals: each span is then fitted on its own
+        rows = corner_chain.find(points, arr, closed, corners)
+        if rows:
+            def fit_span(pts, ends, span_segments):
+                return fit_piecewise(
+                    pts, tol, continuity=continuity, max_segments=span_segments, closed=False,
+                    hold_ends=hold_ends, no_inflection=no_inflection,
+                    max_curvature=max_curvature, max_length=max_length,
+                    compare_bisection=compare_bisection, single_fit=single_fit,
+                    stable_only=stable_only, corners=False, _span_ends=ends,
+                    _budget=budget)
+            return corner_chain.fit(points, arr, rows, closed=closed, fit_span=fit_span,
+                                    continuity=continuity, hold_ends=hold_ends,
+                                    max_segments=max_segments, tolerance=tol)
     before = np.array([local_frame(P, s, int(i), closed, side=-1) for i in work])
     after = np.array([local_frame(P, s, int(i), closed, side=1) for i in work])
     angles = (before[:, 0], after[:, 0])
@@ -242,12 +270,17 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     last = len(work) - 1
 
     ends = Ends()
-    if hold_ends and not closed:
+    kinds = _span_ends or ("end", "end")
+    if (hold_ends or _span_ends) and not closed:
         # G0 holds the end points only: its span verdicts hold no tangents either,
-        # and held end tangents there cost a piece (Fig. 10-like: 4 against 3)
-        hold_angles = continuity != "G0"
-        ends = Ends(P[0].copy(), float(angles[1][0]) if hold_angles else None,
-                    P[-1].copy(), float(angles[0][-1]) if hold_angles else None)
+        # and held end tangents there cost a piece (Fig. 10-like: 4 against 3);
+        # a span's end at a corner holds its point only (a G0 join, ``corner_chain``)
+        point = [kind == "corner" or hold_ends for kind in kinds]
+        angle = [kind == "end" and hold_ends and continuity != "G0" for kind in kinds]
+        ends = Ends(P[0].copy() if point[0] else None,
+                    float(angles[1][0]) if angle[0] else None,
+                    P[-1].copy() if point[1] else None,
+                    float(angles[0][-1]) if angle[1] else None)
     task = refine.Task(data_pts=P[:-1] if closed else P, work=work, closed=closed,
                        continuity=continuity, ends=ends, limits=limits_n, tol=tol_n,
                        budget=budget)

@@ -33,7 +33,9 @@ class PiecewiseResult:
     merging gave before the joint fit.  ``model``: "continuous", or
     "discrete" for the chain of discrete elastica that ``discrete_chain``
     makes of a continuous one (its segments' ``.elastica`` are
-    ``DiscreteElastica``, their ``.points`` the N vertices).
+    ``DiscreteElastica``, their ``.points`` the N vertices).  ``corners``: the
+    sample indices (into the caller's points) where the chain has a corner, a G0
+    join (:mod:`.corner_chain`); empty for a curve fitted without corners.
     """
 
     segments: List[FitResult]
@@ -55,6 +57,7 @@ class PiecewiseResult:
     model: str = "continuous"
     stable: List[Optional[bool]] = dataclasses.field(default_factory=list)
     stability_margins: List[Optional[float]] = dataclasses.field(default_factory=list)
+    corners: List[int] = dataclasses.field(default_factory=list)
 
     @property
     def elastica(self):
@@ -91,6 +94,7 @@ class PiecewiseResult:
             "hold_ends": bool(self.hold_ends),
             "stable": list(self.stable),
             "stability_margins": list(self.stability_margins),
+            "corners": [int(i) for i in self.corners],
         })
 
 
