@@ -128,12 +128,15 @@ def run(cases, jobs, timeout):
             i, proc, recv, started = item
             entry = cases[i][0]
             limit = TIMEOUTS.get(entry, timeout)
+            # is_alive() before the poll: a child that had ended by then (a refusal takes
+            # under a millisecond) has its outcome in the pipe already, not "died"
+            alive = proc.is_alive()
             if recv.poll():
                 try:
                     outcome, detail = recv.recv()
                 except EOFError:
                     outcome, detail = "other", "the process died (exit %r)" % proc.exitcode
-            elif not proc.is_alive():
+            elif not alive:
                 outcome, detail = "other", "the process died (exit %r)" % proc.exitcode
             elif time.time() - started > limit:
                 proc.kill()
