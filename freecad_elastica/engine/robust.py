@@ -95,25 +95,30 @@ def _predictions(xy, spans):
 
 
 def _row_medians(a):
-    """np.nanmedian(a, axis=1), the same numbers, fast: a row's NaNs (pairs without both
-    members, near the ends) are its last columns, so the full rows take one np.median and
-    the others the middle of their sorted leading values (NaNs sort last)."""
-    valid = ~np.isnan(a).reshape(len(a), a.shape[1], -1).any(axis=2)
-    counts = valid.sum(axis=1)
-    if not np.array_equal(valid, np.arange(a.shape[1]) < counts[:, None]):
-        return np.nanmedian(a, axis=1)     # not the pairs' pattern: numpy's own way
-    out = np.full((len(a),) + a.shape[2:], np.nan)
-    full = counts == a.shape[1]
-    if full.any():
-        out[full] = np.median(a[full], axis=1)
-    part = ~full & (counts > 0)
-    if part.any():
-        ordered = np.sort(a[part], axis=1)
-        c = counts[part].reshape((-1, 1) + (1,) * (a.ndim - 2))
-        lo = np.take_along_axis(ordered, (c - 1) // 2, axis=1)[:, 0]
-        hi = np.take_along_axis(ordered, c // 2, axis=1)[:, 0]
-        out[part] = 0.5 * (lo + hi)       # as np.median: the middle, or the mean of two
-    return out
+    """np.nanmedian(a, axis=1), the same numbers, by one sort (np.median's own overhead
+    was most of the pre-screen's cost): NaNs sort last, so a row with c numbers has its
+    median at sorted positions (c − 1)//2 and c//2 (one number, or the mean of two, as
+    np.median takes it); a row without numbers gives NaN.  ``a`` is (rows, columns) or
+    (rows, columns, components), so that one call serves several quantities."""
+    flat = a.ndim == 2
+    b = a[:, :, None] if flat else a
+    ordered = np.sort(b, axis=1)
+    counts = b.shape[1] - np.isnan(b).sum(axis=1)
+    rows = np.arange(len(b))[:, None]
+    comps = np.arange(b.shape[2])[None, :]
+    lo = ordered[rows, np.maximum(counts - 1, 0) // 2, comps]
+    hi = ordered[rows, np.minimum(counts // 2, b.shape[1] - 1), comps]
+    out = np.where(counts > 0, 0.5 * (lo + hi), np.nan)
+    return out[:, 0] if flat else out
+
+
+def _median(v):
+    """np.median of a 1-D array without NaNs, by a sort (same number, less overhead)."""
+    ordered = np.sort(v)
+    m = len(ordered)
+    if m == 0 or np.isnan(ordered[-1]):
+        return np.nan
+    return 0.5 * (ordered[(m - 1) // 2] + ordered[m // 2])
 
 
 def suspects(xy):
@@ -139,16 +144,17 @@ def suspects(xy):
     length = np.hypot(chords[..., 0], chords[..., 1])
     unit = chords / np.maximum(length, 1e-300)[..., None]
     inner = slice(EDGE, n - EDGE)
-    # the median direction and prediction: pairs spoiled by outliers do not count
-    direction = _row_medians(unit[inner])
+    # the median direction, prediction and chord: pairs spoiled by outliers do not count
+    med = _row_medians(np.concatenate([unit[inner], mid[inner], length[inner, :, None]],
+                                      axis=2))
+    direction, chord = med[:, :2], med[:, 4]
     direction /= np.maximum(np.hypot(direction[:, 0], direction[:, 1]), 1e-300)[:, None]
-    off = xy[inner] - _row_medians(mid[inner])
+    off = xy[inner] - med[:, 2:4]
     across = np.abs(direction[:, 0] * off[:, 1] - direction[:, 1] * off[:, 0])
     along = np.abs(direction[:, 0] * off[:, 0] + direction[:, 1] * off[:, 1])
-    chord = _row_medians(length[inner])
     # across: a midpoint is off a clean curve by ≤ chord²κ/8, below HALF a chord unless the
     # chord turns by more than 4 rad
-    floor = np.maximum(np.maximum(GROSS * np.median(across), SPAN * noise_level(xy).spacing),
+    floor = np.maximum(np.maximum(GROSS * _median(across), SPAN * noise_level(xy).spacing),
                        HALF * chord)
     out[inner] = (across > floor) | (along > np.maximum(floor, ALONG * chord))
     # within the widest span of an end fewer pairs have both members (fewer to outvote a
@@ -168,15 +174,16 @@ def _edge_suspects(xy, spans, floor, m):
     i = np.arange(m)[:, None]
     j = np.asarray([s for s in spans if m + 2 * s <= len(xy)])
     a, b = xy[i + j], xy[i + 2 * j]
-    pred = np.median(2 * a - b, axis=1)
     chords = a - b
     length = np.hypot(chords[..., 0], chords[..., 1])
-    direction = np.median(chords / np.maximum(length, 1e-300)[..., None], axis=1)
+    med = _row_medians(np.concatenate([2 * a - b, chords / np.maximum(length, 1e-300)[..., None],
+                                       length[..., None]], axis=2))
+    direction = med[:, 2:4]
     direction /= np.maximum(np.hypot(direction[:, 0], direction[:, 1]), 1e-300)[:, None]
-    off = xy[:m] - pred
+    off = xy[:m] - med[:, :2]
     across = np.abs(direction[:, 0] * off[:, 1] - direction[:, 1] * off[:, 0])
     along = np.abs(direction[:, 0] * off[:, 0] + direction[:, 1] * off[:, 1])
-    limit = np.maximum(floor, EDGE_CHORDS * np.median(length, axis=1))
+    limit = np.maximum(floor, EDGE_CHORDS * med[:, 4])
     return (across > limit) | (along > limit)
 
 
@@ -185,12 +192,12 @@ def rule(d, length, held_ends):
     n = len(d)
     if n < MIN_SAMPLES or not np.max(d) > ROUND_OFF * length:
         return np.zeros(n, dtype=bool)
-    sigma = 1.4826 * float(np.median(d))
+    sigma = 1.4826 * float(_median(d))
     # the median over 2·NEAR + 1 samples around each (shifted inwards at the ends, so that
     # an end sample is compared with its neighbours, not with copies of itself)
     w = min(2 * NEAR + 1, n)
     starts = np.clip(np.arange(n) - NEAR, 0, n - w)
-    near = np.median(d[starts[:, None] + np.arange(w)], axis=1)
+    near = _row_medians(d[starts[:, None] + np.arange(w)])
     out = (d > CUT * sigma) & (d - near > CUT * sigma) & (d > ROUND_OFF * length)
     if held_ends:
         out[[0, -1]] = False
@@ -251,7 +258,7 @@ def rejecting_outliers(fit_fn):
                 d[keep] = np.hypot(*(result.points - xy[keep]).T)
             else:
                 d[keep] = distances(result.elastica, xy[keep])[0]
-            sigma = 1.4826 * float(np.median(d))
+            sigma = 1.4826 * float(_median(d))
             if best is not None and sigma > WORSE * best[0] + ROUND_OFF * result.length:
                 # samples taken back spoiled the fit of the others (a burst near another part
                 # of the curve is close to it, yet breaks the order): the previous fit stands

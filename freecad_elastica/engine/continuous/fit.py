@@ -423,18 +423,19 @@ def _choose(problem, pts, candidates, residuals, init_curve, mode):
                else foot_parameters(curve, pts, tau, iterations=1))
         if mode.startswith("ends"):
             tau[0], tau[-1] = 0.0, 1.0
-        d = curve.points(tau) - pts
+        foot = curve.points(tau)
+        d = foot - pts
         dist = np.hypot(*d.T)
         F = 0.5 * float(np.dot(w, dist ** 2))
         cons = _end_residuals(problem, curve, pts, mode)
         viol = max(cons.values()) if cons else 0.0
         if out is None and viol > 1e-9:
             continue  # an exact line/arc that cannot meet the asked end conditions
-        scored.append((F, curve, out, iters, tau, dist, cons, viol))
+        scored.append((F, curve, out, iters, tau, foot, dist, cons, viol))
     if not scored:
         raise ElasticaError("no curve meeting the asked end conditions was found")
     scored.sort(key=lambda item: item[0])
-    F, curve, out, iters, tau, dist, cons, viol = scored[0]
+    F, curve, out, iters, tau, foot, dist, cons, viol = scored[0]
     L = float(problem.geom.length * problem.scale)
     if out is None:
         converged, message, evals, gnorm = True, "exact %s" % curve.kind, 0, 0.0
@@ -445,7 +446,8 @@ def _choose(problem, pts, candidates, residuals, init_curve, mode):
         gnorm = _gradient_norm(problem, curve, tau)
     residuals = dict(residuals)
     return FitResult(
-        elastica=curve.canonical(), points=curve.points(tau), R4=r4(F, L), objective=F,
+        # the canonical parameters trace the same points (to rounding): the feet stand
+        elastica=curve.canonical(), points=foot, R4=r4(F, L), objective=F,
         max_distance=float(dist.max()), rms_distance=float(np.sqrt(np.dot(w, dist ** 2) / L)),
         iterations=int(iters), evaluations=int(evals), gradient_norm=gnorm,
         converged=converged, message=message, constraint_violation=float(viol),

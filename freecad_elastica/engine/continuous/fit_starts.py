@@ -14,7 +14,8 @@ grid of k (dense around k = 1), s0 (a period) and ℓ (both signs), and keep
 the best-matching, mutually distinct grid points.  The table of turning
 profiles over the grid does not depend on the input: it is built once per
 process (a few hundred thousand elliptic-function evaluations, ~40 ms) and
-each call only compares against it.
+each call only compares against it: |θ − target|² = |θ|² − 2θ·target + |target|²
+with |θ|² stored beside the table, so a call costs one matrix-vector product.
 """
 
 import functools
@@ -64,9 +65,10 @@ def _table():
         grid[:, :, 2] = ell[None, :]
         shapes.append(grid.reshape(-1, 3))
     turns, shapes = np.array(turns), np.array(shapes)
-    turns.setflags(write=False)
-    shapes.setflags(write=False)
-    return shapes, turns
+    norms = np.einsum("kij,kij->ki", turns, turns)
+    for a in (turns, shapes, norms):
+        a.setflags(write=False)
+    return shapes, turns, norms
 
 
 def shape_scan(tau, turning_profile, *, keep=6):
@@ -76,13 +78,13 @@ def shape_scan(tau, turning_profile, *, keep=6):
     length fractions in [0, 1]).  Returns a list of q arrays, best first:
     the three best grid points of each k, then the mutually distinct best.
     """
-    shapes, turns = _table()
+    shapes, turns, norms = _table()
     tt = np.linspace(0.0, 1.0, N_TAU)
     target = np.interp(tt, tau, turning_profile)
     total = abs(target[-1]) + np.sqrt(np.mean(target ** 2))
-    diff = turns - target
-    err = np.sqrt(np.einsum("kij,kij->ki", diff, diff) / N_TAU) / max(total, 1e-3)
-    best3 = np.argsort(err, axis=1)[:, :3]
+    sq = norms - 2.0 * (turns @ target) + float(target @ target)
+    err = np.sqrt(np.maximum(sq, 0.0) / N_TAU) / max(total, 1e-3)
+    best3 = np.argpartition(err, 3, axis=1)[:, :3]
     found = []
     for ik in range(len(K_GRID)):
         for j in best3[ik]:
