@@ -11,15 +11,25 @@ repetitions), so that load from other processes on a shared machine
 changes both alike; the unit printed below the table is a separate median.
 R4 of every answer (the fit's and the peers') is measured the same way: by
 foot points (``foot_parameters``, 30 Newton steps from the chord parameters).
-Peers (free mode only): ``scipy.optimize.least_squares`` "lm" and "trf" on
-the §4 residuals sqrt(w_i)·(γ(τ_i) − P_i), 7 parameters, analytic
-Jacobian, from the initializer's start ("skip" where that start is no
-elastica, e.g. an arc; "fail" where the peer raised), and "lm" from each of
-the fit's own 3 best ranked starts (the best answer kept; the ranking's time
-counted).
+The cold table puts the fit beside general solvers on the same model
+(``fit_peers.py``), all on the §4 objective at fixed τ,
+F(p) = ½ Σ w_i |γ_p(τ_i) − P_i|², 7 parameters, analytic Jacobian:
+``scipy.optimize.least_squares`` "lm" and "trf" from the initializer's start
+("skip" where that start is no elastica, e.g. an arc; "fail" where the peer
+raised) and from each of the fit's own 3 best ranked starts (the best answer
+kept; the ranking's time counted); IPOPT (cyipopt, when it imports: built by
+``tools/build_cyipopt.sh``, else "not built") with the gradient Jᵀr and the
+Gauss–Newton Hessian JᵀJ from the initializer's start (the fit's best ranked
+start where that is an arc, marked †). In ends+tangents mode the fit is
+given the end tangents it would estimate (``tangents=``) and IPOPT holds the
+same 6 end equalities; least_squares cannot hold them ("n/a"). Each row's
+R4 best is the least of every solver's feasible answer; below the table, per
+solver, on how many rows it reaches it (within 2 %) and the median of fit
+time / its time, and the must-show of issue 11 read off from them.
 
     /usr/bin/python3 bench/fit_bench.py [--table cold|warm|scaling|batch|all] [--quick]
                                         [--max-n 100000]
+    /var/tmp/elastica-ipopt/bin/python bench/fit_bench.py --table cold     # with IPOPT
 
 ``--quick`` uses the first 4 Béziers only (cold, warm and batch tables).
 """
@@ -30,7 +40,6 @@ import sys
 import time
 
 import numpy as np
-from scipy.optimize import least_squares
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, ".."))
@@ -40,6 +49,8 @@ from freecad_elastica.engine import Elastica, ElasticaError, fit, initial_guess 
 from freecad_elastica.engine.continuous.fit_projection import foot_parameters  # noqa: E402
 from freecad_elastica.engine.examples import BEZIERS, bezier, bezier_points  # noqa: E402
 from freecad_elastica.engine.objective import Sample, r4  # noqa: E402
+from fit_peers import (cyipopt, end_tangents, ipopt_from_initializer,  # noqa: E402
+                       least_squares_peer, peer_from_fit_starts)
 
 MODES = {"free": {}, "ends+tangents": {"fix_endpoints": True, "fix_tangents": True}}
 _EVAL_CACHE = {}
@@ -89,68 +100,6 @@ def foot_r4(curve, pts):
     return r4(0.5 * float(np.sum(sample.weights * d * d)), sample.length)
 
 
-def fit_starts(pts, keep=3):
-    """The fit's own ``keep`` best ranked starts (initializer and shape table, one
-    evaluation each) as Elastica of the input's frame, and the CPU seconds they took."""
-    from freecad_elastica.engine.continuous.fit import make_problem, ranked_starts
-    from freecad_elastica.engine.guard import entered
-    t0 = time.process_time()
-    with entered():
-        problem, guess = make_problem(np.asarray(pts, dtype=float), "free")
-        qs, red = ranked_starts(problem, guess, keep)
-        starts = []
-        for q in qs:
-            curve = red.elastica(q)
-            if curve is not None:
-                starts.append(problem.to_user(curve))
-    return starts, time.process_time() - t0
-
-
-def peer_from_fit_starts(pts, method):
-    """``peer`` from each of the fit's 3 best starts; the best answer by foot-point R4
-    (the ranking's time included)."""
-    starts, t_rank = fit_starts(pts)
-    best, t_all = None, t_rank
-    for start in starts:
-        try:
-            t_p, el = cpu(lambda: peer(pts, start, method))
-        except Exception:  # noqa: BLE001 - a peer's failure is a result
-            continue
-        t_all += t_p
-        r = foot_r4(el, pts)
-        if best is None or r < best:
-            best = r
-    return best, t_all
-
-
-def peer(pts, start, method):
-    """least_squares on §4's residuals at fixed τ; returns its Elastica."""
-    sample = Sample.from_points(pts)
-    sw = np.sqrt(sample.weights)
-
-    def resid(p):
-        try:
-            el = Elastica(*p)
-        except (ElasticaError, ValueError):
-            return np.full(2 * len(pts), 1e6)
-        return ((el.points(sample.tau) - pts) * sw[:, None]).ravel()
-
-    def jac(p):
-        try:
-            el = Elastica(*p)
-        except (ElasticaError, ValueError):
-            return np.zeros((2 * len(pts), 7))
-        return (el.jacobian(sample.tau) * sw[:, None, None]).reshape(-1, 7)
-
-    if method == "lm":
-        out = least_squares(resid, start.params, jac=jac, method="lm", x_scale="jac",
-                            max_nfev=2000)
-    else:
-        out = least_squares(resid, start.params, jac=jac, method="trf", x_scale="jac",
-                            max_nfev=2000)
-    return Elastica(*out.x)
-
-
 def fmt(x, spec="%.3g"):
     """``spec % x``; "fail" for None, strings as they are."""
     if x is None:
@@ -158,82 +107,156 @@ def fmt(x, spec="%.3g"):
     return x if isinstance(x, str) else spec % x
 
 
+FEASIBLE = 1e-8       # an ends+tangents answer counts only with its end residuals below this
+SOLVERS = ("fit", "lm", "trf", "lm3", "trf3", "ipopt")
+HEADS = {"fit": "fit", "lm": "lm", "trf": "trf", "lm3": "lm, fit's 3 starts",
+         "trf3": "trf, fit's 3 starts", "ipopt": "IPOPT (GN Hessian)"}
+
+
+def row_solvers(pts, mode, kw):
+    """({solver: (R4, CPU s, evaluations text, constraint violation, status)}, the
+    initializer's CPU s, the solvers started from the initializer's start) of one input
+    and mode; a string R4 ("skip", "n/a", "not built") where the solver did not run, None
+    where it raised."""
+    cells = {}
+    tangents = end_tangents(pts) if mode == "ends+tangents" else None
+    if tangents is not None:
+        kw = dict(kw, tangents=tangents)     # both solve for the same end tangents
+    t_fit, res = cpu(lambda: fit(pts, **kw))
+    cells["fit"] = (foot_r4(res.elastica, pts), t_fit, "%d" % res.evaluations,
+                    res.constraint_violation, res.converged)
+    t_init, guess = cpu(lambda: initial_guess(pts))
+    start, free_start = guess.elastica, set()
+    for method in ("lm", "trf"):
+        if mode != "free":
+            cells[method] = cells[method + "3"] = ("n/a",) * 5
+            continue
+        if start.kind != "elastica":
+            cells[method] = ("skip",) * 5
+        else:
+            try:
+                t_p, run = cpu(lambda: least_squares_peer(pts, start, method))
+                cells[method] = (foot_r4(run.elastica, pts), t_p,
+                                 "%d/%d" % (run.nfev, run.njev), 0.0, run.status)
+                free_start.add(method)
+            except Exception:  # noqa: BLE001 - a peer's failure is a result
+                cells[method] = (None,) * 5
+        r, t_p, nfev, njev = peer_from_fit_starts(pts, method, foot_r4)
+        cells[method + "3"] = (r, t_p, "%d/%d" % (nfev, njev), 0.0, "")
+    if cyipopt is None:
+        cells["ipopt"] = ("not built",) * 5
+    else:
+        try:
+            run, t_p, ranked = ipopt_from_initializer(pts, mode, tangents)
+            cells["ipopt"] = (foot_r4(run.elastica, pts), t_p,
+                              "%d/%d (f %d)%s" % (run.nfev, run.njev, run.calls["objective"],
+                                                  "†" if ranked else ""),
+                              run.constraint_violation, run.calls["status"])
+            if not ranked:
+                free_start.add("ipopt")
+        except Exception:  # noqa: BLE001
+            cells["ipopt"] = (None,) * 5
+    return cells, t_init, free_start
+
+
 def table_cold(names):
     print("## Cold fits\n")
-    print("| Bézier | n | mode | fit CPU (ms) | cost (model evals) | R4 fit | converged "
-          "| R4 lm | lm CPU (ms) | R4 trf | trf CPU (ms) | R4 lm, fit's 3 starts "
-          "| its CPU (ms) | R4 best | fit gap to best |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    costs, within, ratios_lm, ratios_trf = {}, {m: [0, 0] for m in MODES}, [], []
-    ratios_lm3, peer_r4 = [], {}
+    print("Each solver's cell: R4 over the row's best − 1 (%%) · CPU ms · evaluations "
+          "(the fit's objective evaluations; a peer's residual/Jacobian evaluations, for IPOPT "
+          "at distinct points, \"f\": IPOPT's objective calls) "
+          "· cost in model evaluations. † IPOPT from the fit's best ranked start (the "
+          "initializer's is an arc). \"infeasible\": end residuals above %g.\n" % FEASIBLE)
+    print("| Bézier | n | mode | R4 best | fit converged | %s | end residual fit / IPOPT |"
+          % " | ".join(HEADS[s] for s in SOLVERS))
+    print("|---|---|---|---|---|%s---|" % ("---|" * len(SOLVERS)))
+    costs, stats = {}, {}
     for n in (200, 1000):
-        t_eval = model_eval_time(n)
+        model_eval_time(n)
         for mode, kw in MODES.items():
             for name in names:
                 pts = bezier_points(name, n)
                 try:
-                    t_fit, res = cpu(lambda: fit(pts, **kw))
+                    cells, t_init, free_start = row_solvers(pts, mode, kw)
                 except ElasticaError as exc:
                     print("| %s | %d | %s | fit raised: %s |" % (name, n, mode, exc))
                     continue
-                r_fit = foot_r4(res.elastica, pts)
-                cost = t_fit / model_eval_time(n, reps=100, fresh=True)
-                costs.setdefault((mode, n), []).append(cost)
-                peers = {}
-                if mode == "free":
-                    start = initial_guess(pts).elastica
-                    for method in ("lm", "trf"):
-                        if start.kind != "elastica":
-                            peers[method] = ("skip", "skip")
-                            continue
-                        try:
-                            t_p, el = cpu(lambda: peer(pts, start, method))
-                            peers[method] = (foot_r4(el, pts), t_p)
-                        except Exception:  # noqa: BLE001 - a peer's failure is a result
-                            peers[method] = (None, None)
-                    peers["lm3"] = peer_from_fit_starts(pts, "lm")
-                    if isinstance(peers["lm3"][1], float):
-                        ratios_lm3.append(t_fit / peers["lm3"][1])
-                        peer_r4.setdefault(("lm3", n), []).append((peers["lm3"][0], r_fit))
-                    if isinstance(peers["lm"][1], float):
-                        ratios_lm.append(t_fit / peers["lm"][1])
-                    if isinstance(peers["trf"][1], float):
-                        ratios_trf.append(t_fit / peers["trf"][1])
-                best = min([r_fit] + [p[0] for p in peers.values()
-                                      if isinstance(p[0], float)])
-                gap = r_fit / best - 1.0 if best > 0 else 0.0
-                within[mode][0] += gap <= 0.02
-                within[mode][1] += 1
-                cells = []
-                for method in ("lm", "trf", "lm3"):
-                    if mode != "free":
-                        cells += ["—", "—"]
-                    else:
-                        r, t = peers[method]
-                        cells += [fmt(r, "%.4g"), fmt(t if not isinstance(t, float) else 1e3 * t,
-                                                      "%.1f")]
-                print("| %s | %d | %s | %.1f | %.0f | %.4g | %s | %s | %.4g | %+.2f %% |"
-                      % (name, n, mode, 1e3 * t_fit, cost, r_fit, res.converged,
-                         " | ".join(cells), best, 100 * gap))
+                unit = model_eval_time(n, reps=100, fresh=True)    # this row's unit
+                ok = {s: c for s, c in cells.items() if isinstance(c[0], float)
+                      and not c[3] > FEASIBLE}
+                best = min(c[0] for c in ok.values())
+                costs.setdefault((mode, n), []).append(cells["fit"][1] / unit)
+                out = []
+                for s in SOLVERS:
+                    r, t, ev, cv, _ = cells[s]
+                    st = stats.setdefault((mode, s), {"runs": 0, "best": {}, "ratio": [],
+                                                      "ratio_init": []})
+                    if isinstance(r, str):
+                        out.append(r)
+                        continue
+                    st["runs"] += 1
+                    st["best"].setdefault(n, [0, 0])
+                    st["best"][n][1] += 1
+                    if r is None:
+                        out.append("fail")
+                        continue
+                    gap = r / best - 1.0 if best > 0 else 0.0
+                    st["best"][n][0] += s in ok and gap <= 0.02
+                    if s != "fit":
+                        st["ratio"].append(cells["fit"][1] / t)
+                        st["ratio_init"].append(cells["fit"][1] / (
+                            t + (t_init if s in free_start else 0.0)))
+                    out.append("%s · %.1f · %s · %.0f" % (
+                        "%+.2f %%" % (100 * gap) if s in ok else "infeasible %.1g" % cv,
+                        1e3 * t, ev, t / unit))
+                resid = "—"
+                if mode == "ends+tangents":
+                    resid = "%.1g / %s" % (cells["fit"][3], fmt(
+                        cells["ipopt"][3], "%.1g") if not isinstance(cells["ipopt"][0], str)
+                        else cells["ipopt"][0])
+                print("| %s | %d | %s | %.4g | %s | %s | %s |"
+                      % (name, n, mode, best, cells["fit"][4], " | ".join(out), resid))
     print()
     for n in (200, 1000):
         print("- model evaluation at n = %d: %.3f ms CPU" % (n, 1e3 * model_eval_time(n)))
     for (mode, n), c in costs.items():
         print("- fit cost, %s, n = %d: median %.0f, max %.0f model evaluations"
               % (mode, n, np.median(c), np.max(c)))
-    print("- fit within 2 %% of the best R4: free %d of %d rows; ends+tangents %d of %d "
-          "(no peers there, so trivially)" % tuple(within["free"] + within["ends+tangents"]))
-    if ratios_lm:
-        print("- median CPU time ratio fit / lm: %.2f" % np.median(ratios_lm))
-    if ratios_trf:
-        print("- median CPU time ratio fit / trf: %.2f" % np.median(ratios_trf))
-    if ratios_lm3:
-        print("- median CPU time ratio fit / (lm from the fit's 3 best starts): %.2f"
-              % np.median(ratios_lm3))
-        for (name, n), pairs in sorted(peer_r4.items()):
-            at_best = sum(r is not None and r <= 1.02 * f for r, f in pairs)
-            print("- %s at n = %d: within 2 %% of the fit's R4 on %d of %d"
-                  % (name, n, at_best, len(pairs)))
+    print("- per solver and mode: on how many rows it reaches the row's best R4 (within "
+          "2 %, feasible), and the median over the rows it answered of fit CPU time / its CPU "
+          "time (\"+ init\": its time plus the initializer's, for the peers started from the "
+          "initializer's start, which they are given untimed)")
+    for mode in MODES:
+        for s in SOLVERS:
+            st = stats.get((mode, s))
+            if st is None or st["runs"] == 0:
+                continue
+            at = ", ".join("%d of %d at n = %d" % (b[0], b[1], n)
+                           for n, b in sorted(st["best"].items())) or "none"
+            ratio = ""
+            if st["ratio"]:
+                ratio = "; fit / %s %.2f, fit / (%s + init) %.2f" % (
+                    s, np.median(st["ratio"]), s, np.median(st["ratio_init"]))
+            print("  - %s, %s: best on %s%s" % (mode, HEADS[s], at, ratio))
+    # the must-show of issue 11: ends+tangents no slower than IPOPT; free >= 2x faster than
+    # every peer that reaches the best answer on every row
+    ip = stats.get(("ends+tangents", "ipopt"))
+    if ip and ip["ratio"]:
+        print("- must-show, ends+tangents: median fit / IPOPT CPU time %.2f (no slower: <= 1) "
+              "-> %s" % (np.median(ip["ratio"]), "met" if np.median(ip["ratio"]) <= 1.0
+                         else "NOT met"))
+    else:
+        print("- must-show, ends+tangents vs IPOPT: IPOPT not built")
+    for s in SOLVERS[1:]:
+        st = stats.get(("free", s))
+        if not st or not st["ratio"]:
+            continue
+        rows = sum(b[1] for b in stats[("free", "fit")]["best"].values())
+        all_best = sum(b[0] for b in st["best"].values()) == rows
+        if all_best:
+            med = np.median(st["ratio"])
+            print("- must-show, free: %s reaches the best on every row; median fit / it %.2f "
+                  "(>= 2x faster: <= 0.5) -> %s" % (HEADS[s], med,
+                                                    "met" if med <= 0.5 else "NOT met"))
     print()
 
 
