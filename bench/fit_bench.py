@@ -189,7 +189,7 @@ def table_cold(names):
                 for s in SOLVERS:
                     r, t, ev, cv, _ = cells[s]
                     st = stats.setdefault((mode, s), {"runs": 0, "best": {}, "ratio": [],
-                                                      "ratio_init": []})
+                                                      "ratio_init": [], "ratio_best": []})
                     if isinstance(r, str):
                         out.append(r)
                         continue
@@ -200,11 +200,14 @@ def table_cold(names):
                         out.append("fail")
                         continue
                     gap = r / best - 1.0 if best > 0 else 0.0
-                    st["best"][n][0] += s in ok and gap <= 0.02
+                    at_best = s in ok and gap <= 0.02
+                    st["best"][n][0] += at_best
                     if s != "fit":
                         st["ratio"].append(cells["fit"][1] / t)
                         st["ratio_init"].append(cells["fit"][1] / (
                             t + (t_init if s in free_start else 0.0)))
+                        if at_best:
+                            st["ratio_best"].append(cells["fit"][1] / t)
                     out.append("%s · %.1f · %s · %.0f" % (
                         "%+.2f %%" % (100 * gap) if s in ok else "infeasible %.1g" % cv,
                         1e3 * t, ev, t / unit))
@@ -224,7 +227,8 @@ def table_cold(names):
     print("- per solver and mode: on how many rows it reaches the row's best R4 (within "
           "2 %, feasible), and the median over the rows it answered of fit CPU time / its CPU "
           "time (\"+ init\": its time plus the initializer's, for the peers started from the "
-          "initializer's start, which they are given untimed)")
+          "initializer's start, which they are given untimed; and the median over only the "
+          "rows where it reaches the best)")
     for mode in MODES:
         for s in SOLVERS:
             st = stats.get((mode, s))
@@ -236,14 +240,19 @@ def table_cold(names):
             if st["ratio"]:
                 ratio = "; fit / %s %.2f, fit / (%s + init) %.2f" % (
                     s, np.median(st["ratio"]), s, np.median(st["ratio_init"]))
+                if st["ratio_best"]:
+                    ratio += ", fit / %s on the rows it reaches the best %.2f" % (
+                        s, np.median(st["ratio_best"]))
             print("  - %s, %s: best on %s%s" % (mode, HEADS[s], at, ratio))
     # the must-show of issue 11: ends+tangents no slower than IPOPT; free >= 2x faster than
     # every peer that reaches the best answer on every row
     ip = stats.get(("ends+tangents", "ipopt"))
     if ip and ip["ratio"]:
-        print("- must-show, ends+tangents: median fit / IPOPT CPU time %.2f (no slower: <= 1) "
-              "-> %s" % (np.median(ip["ratio"]), "met" if np.median(ip["ratio"]) <= 1.0
-                         else "NOT met"))
+        med = np.median(ip["ratio"])
+        print("- must-show, ends+tangents: median fit / IPOPT CPU time %.2f over all rows, %s "
+              "over those where IPOPT reaches the best (no slower: <= 1) -> %s"
+              % (med, "%.2f" % np.median(ip["ratio_best"]) if ip["ratio_best"] else "none",
+                 "met" if med <= 1.0 else "NOT met"))
     else:
         print("- must-show, ends+tangents vs IPOPT: IPOPT not built")
     for s in SOLVERS[1:]:
