@@ -7,6 +7,7 @@ Public names (kept stable; other parts of the product and outside checks use the
 * piecewise (Brander et al. §5): ``fit_piecewise``
 * design between end conditions (Bruckstein, Holt & Netravali 2001): ``design``
 * many curves at once, serially or on any executor: ``fit_many``
+* a surface's sections with one segmentation (Fig. 9): ``rationalize_sections``
 * ``ElasticaError`` for every bad input.
 """
 
@@ -19,3 +20,4 @@ from .discrete import DiscreteElastica, fit_discrete  # noqa: F401
 from .continuous.fit import fit  # noqa: F401
 from .piecewise import PiecewiseResult, fit_piecewise  # noqa: F401
 from .batch import fit_many  # noqa: F401
+from .surface import SectionsResult, rationalize_sections  # noqa: F401
