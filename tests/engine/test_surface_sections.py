@@ -111,7 +111,7 @@ def test_process_pool_gives_the_serial_answer(monkeypatch):
     for a, b in zip(serial.sections, parallel.sections):
         for pa, pb in zip(a.elastica, b.elastica):
             assert np.allclose(pa.params, pb.params, rtol=1e-9, atol=1e-9)
-    assert serial.warm == parallel.warm == [False, True, True, False, True, True]
+    assert serial.warm == parallel.warm and serial.join_jumps == parallel.join_jumps == []
 
 
 def test_blocks_cover_every_section_once_in_order():
@@ -153,3 +153,30 @@ def test_a_section_the_piecewise_fit_refuses_is_named():
     secs[2] = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [1.0, 0.0]])  # one distinct span
     with pytest.raises(ElasticaError, match=r"sections\[2\]"):
         rationalize_sections(secs, 0.1)
+
+
+def test_split_worst_is_the_same_curve_with_one_piece_more():
+    from types import SimpleNamespace
+    a = Elastica(0.7, 0.2, 1.5, 20.0, 0.3, 1.0, 2.0)
+    b = Elastica(0.5, -0.4, 0.8, 15.0, 1.0, 3.0, -1.0)
+    res = SimpleNamespace(elastica=[a, b], segments=[SimpleNamespace(max_distance=0.01),
+                                                     SimpleNamespace(max_distance=0.04)])
+    pieces = sweep.split_worst(res)
+    assert len(pieces) == 3 and pieces[0] is a
+    t = np.linspace(0.0, 1.0, 101)
+    assert np.allclose(pieces[1].points(t), b.points(0.5 * t), atol=1e-12)
+    assert np.allclose(pieces[2].points(t), b.points(0.5 + 0.5 * t), atol=1e-12)
+
+
+def test_a_join_that_jumps_is_found():
+    from types import SimpleNamespace
+    from freecad_elastica.engine.surface import blades
+
+    def chain(cut):        # a straight 100 mm section cut into two pieces at x = cut
+        return SimpleNamespace(closed=False, segments=[
+            SimpleNamespace(elastica=Elastica.line([0.0, 0.0], [cut, 0.0])),
+            SimpleNamespace(elastica=Elastica.line([cut, 0.0], [100.0, 0.0]))])
+
+    family = [chain(40.0), chain(41.0), chain(42.0), chain(60.0), chain(61.0)]
+    assert blades.join_moves(family) == pytest.approx([1.0, 1.0, 18.0, 1.0])
+    assert blades.join_jumps(family) == [2]       # 18 mm > a quarter of the 39 mm piece

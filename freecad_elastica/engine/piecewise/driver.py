@@ -135,7 +135,8 @@ def _working_indices(s, closed, count):
 def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max_segments=50,
                   closed=None, hold_ends=True, no_inflection=False, max_curvature=None,
                   max_length=None, compare_bisection=True, single_fit=None, start=None,
-                  stable_only=False, corners=None, _span_ends=None, _budget=None):
+                  stable_only=False, corners=None, _span_ends=None, _budget=None,
+                  _warm_only=False):
     """Fit a chain of elastica to ``points`` within ``tolerance`` (input units).
 
     ``continuity``: "G0" shared points, "G1" shared points and tangents,
@@ -173,7 +174,9 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     that a corner is a G0 join (:mod:`.corner_chain`; ``start`` is then not used).
     The discrete model takes no corners (None means none there).
     ``_span_ends`` and ``_budget`` are internal (a span's end kinds, and the work budget
-    the spans of one input share, from ``corner_chain``).
+    the spans of one input share, from ``corner_chain``); so is ``_warm_only``: with
+    ``start``, None instead of the full search when the start chain misses
+    (``surface.sections`` tries another start first).
     Returns a :class:`PiecewiseResult`.
     """
     if continuity not in CONTINUITIES:
@@ -299,6 +302,8 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             if res.converged:
                 res.message = "refitted from the start chain: " + res.message
                 return res
+        if _warm_only:
+            return None
 
     try:
         progress = _search(task, fitter, s[work], last, max_segments=max_segments,

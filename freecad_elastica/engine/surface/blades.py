@@ -10,7 +10,8 @@ coordinates) and the largest difference of their curvature there
 (``max_bend_change``), which does not depend on how the parameters happen
 to be written.  A join's move is the distance between the corresponding
 join points of neighbouring sections (the start of piece i for i ≥ 1; for
-closed sections the seam too).
+closed sections the seam too); a move beyond ``JUMP`` of the shortest piece is a
+jump (the segmentation changed: no blade follows it).
 """
 
 import math
@@ -25,6 +26,9 @@ COLUMNS = ("section", "piece", "kind", "k", "s0", "ell", "S", "phi", "x0", "y0",
 PARAMETERS = ("k", "s0", "ell", "S", "phi", "x0", "y0", "length")
 #: fractions of a piece's length where two positions of a blade are compared
 T_COMPARE = np.linspace(0.0, 1.0, 65)
+#: a join that moves by more than this fraction of the shortest piece of the two sections
+#: between neighbours has jumped: the segmentation changed there
+JUMP = 0.25
 
 
 def blade_table(results):
@@ -79,6 +83,16 @@ def blade_changes(results):
 def _join_points(res):
     first = 0 if res.closed else 1
     return np.array([seg.elastica.points(np.array([0.0]))[0] for seg in res.segments[first:]])
+
+
+def join_jumps(results):
+    """The sections j after which a join jumps (see ``JUMP``)."""
+    out = []
+    for j, move in enumerate(join_moves(results)):
+        shortest = min(seg.elastica.length for r in results[j:j + 2] for seg in r.segments)
+        if move > JUMP * shortest:
+            out.append(j)
+    return out
 
 
 def join_moves(results):

@@ -8,17 +8,19 @@ size depends on their count only (``blocks``), so that the answer does not
 depend on the executor.  Each block is one task: its first section is
 fitted cold (``fit_piecewise``), every next one warm from its neighbour's
 chain (``start=``: the neighbour's joins and pieces refitted in one joint
-fit, the full search only where that chain misses the tolerance), the
-sweep a blade makes.  The most pieces any section needed, m, is then the
-count of every section: a block holding a section with fewer pieces is
-swept again, warm from the nearest section that has m, outwards from it
-(the warm chain keeps its piece count where it meets the tolerance, so the
-joins of the m-piece chain are carried along).  That repeats while counts
-rise (at most ``ROUNDS`` times); a family left with unequal counts is
-reported, not hidden (``converged`` false, the message names the sections).
-The sections are fitted without corner detection (a crease would make a
-section a chain of spans, and a warm start does not apply to those) and
-without §5's bisection count (``compare_bisection=False``) unless asked.
+fit), the sweep a blade makes; where that chain misses the tolerance, the
+same chain with its worst piece cut in two is tried (the joins still carried
+along, one piece more), and only then the full search.  Then, in rounds: a
+block holding a section with fewer pieces than the most, m, is swept again
+warm from the nearest section that has m, outwards from it (a warm chain
+keeps its piece count where it meets the tolerance); when the counts agree,
+the block before a join that jumps (moves by a good part of a piece: the
+segmentation changed) is swept again back from the section after it.  A
+family still unequal or jumping after ``ROUNDS`` rounds is reported, not
+hidden (``converged`` false, the message names the sections).  The sections
+are fitted without corner detection (a crease would make a section a chain
+of spans, to which a warm start does not apply) and without §5's bisection
+count (``compare_bisection=False``) unless asked.
 """
 
 import dataclasses
@@ -28,11 +30,13 @@ from typing import Any, List, Optional
 
 import numpy as np
 
+from ..continuous.circular_arc import CircularArc
+from ..continuous.elastica import Elastica
 from ..errors import ElasticaError
 from ..guard import call_as_public, public
 from ..piecewise import fit_piecewise
 from ..piecewise.driver import CONTINUITIES
-from .blades import blade_changes, blade_table, join_moves
+from .blades import blade_changes, blade_table, join_jumps, join_moves
 
 #: options passed through to every section's ``fit_piecewise``
 OPTIONS = ("hold_ends", "no_inflection", "max_curvature", "max_length", "max_segments",
@@ -42,7 +46,8 @@ OPTIONS = ("hold_ends", "no_inflection", "max_curvature", "max_length", "max_seg
 BLOCK = 25
 MAX_BLOCKS = 32
 #: reconciliation rounds: each one sweeps again the blocks whose sections have too few pieces
-ROUNDS = 3
+#: or a join that jumps
+ROUNDS = 4
 
 
 @dataclasses.dataclass
@@ -60,8 +65,11 @@ class SectionsResult:
     between the two pieces at the same fraction of their length; ``max_bend_change``:
     of their curvature) — what the robot must follow.  ``join_moves``: per
     neighbouring pair of sections the largest distance a join moved (input
-    units).  ``seconds`` and ``warm``: per section the CPU time of its final fit
-    and whether it was warm-started.
+    units); ``join_jumps``: the sections j after which a join moves by more than
+    ``blades.JUMP`` of the shortest piece there (the segmentation changes: no
+    consistent sweep was found; ``converged`` is then false).  ``seconds`` and
+    ``warm``: per section the CPU time of its final fit and whether it was
+    warm-started.
     """
 
     sections: List[Any]
@@ -74,6 +82,7 @@ class SectionsResult:
     table: Any
     blade_changes: List[dict]
     join_moves: List[float]
+    join_jumps: List[int]
     seconds: List[float]
     warm: List[bool]
 
@@ -88,17 +97,51 @@ def blocks(n):
     return [list(range(a, b)) for a, b in zip(edges[:-1], edges[1:]) if b > a]
 
 
-def _fit(points, tolerance, continuity, options, start):
-    """(result or ElasticaError, CPU seconds, warm) of one section."""
-    t0 = time.process_time()
+def _piecewise(points, tolerance, continuity, options, start, warm_only=False):
+    """fit_piecewise of one section (its public checks), the ElasticaError it raised, or
+    None where ``warm_only`` and the start chain misses."""
     try:
-        res = call_as_public(fit_piecewise, points, tolerance, continuity=continuity,
-                             start=start, corners=False, **options)
+        return call_as_public(fit_piecewise, points, tolerance, continuity=continuity,
+                              start=start, corners=False, _warm_only=warm_only, **options)
     except ElasticaError as exc:
-        res = exc
-    warm = start is not None and not isinstance(res, ElasticaError) \
-        and res.message.startswith("refitted from the start chain")
+        return exc
+
+
+def split_worst(res):
+    """The pieces of ``res`` with the one closest to missing the tolerance (largest
+    deviation) cut at its middle: the same curve, one piece more (None if that piece is a
+    circular arc).  (k, s0 + ℓ/2, ℓ/2, S, φ, x0, y0) is the second half of the same ζ_k."""
+    pieces = list(res.elastica)
+    i = max(range(len(pieces)), key=lambda j: res.segments[j].max_distance)
+    p = pieces[i]
+    if isinstance(p, CircularArc):
+        return None
+    half = 0.5 * p.ell
+    return (pieces[:i] + [Elastica(p.k, p.s0, half, p.S, p.phi, p.x0, p.y0),
+                          Elastica(p.k, p.s0 + half, half, p.S, p.phi, p.x0, p.y0)]
+            + pieces[i + 1:])
+
+
+def _fit(points, tolerance, continuity, options, start):
+    """(result or ElasticaError, CPU seconds, warm) of one section: from ``start`` (the
+    neighbour's chain) when that meets the tolerance, else from it with one piece more
+    (:func:`split_worst`, the joins still carried along), else by the full search."""
+    t0 = time.process_time()
+    res = None
+    if start is not None:
+        res = _piecewise(points, tolerance, continuity, options, start, warm_only=True)
+        if not _usable(res):
+            split = split_worst(start)
+            res = None if split is None else _piecewise(points, tolerance, continuity, options,
+                                                        split, warm_only=True)
+    warm = _usable(res)
+    if not warm:
+        res = _piecewise(points, tolerance, continuity, options, None)
     return res, time.process_time() - t0, warm
+
+
+def _usable(res):
+    return res is not None and not isinstance(res, ElasticaError) and res.converged
 
 
 def _sweep(items, tolerance, continuity, options, start=None):
@@ -110,7 +153,7 @@ def _sweep(items, tolerance, continuity, options, start=None):
         res, sec, warm = _fit(points, tolerance, continuity, options, start)
         out.append((i, res, sec, warm))
         # an error or a chain that misses the tolerance does not start the next one
-        start = res if not isinstance(res, ElasticaError) and res.converged else None
+        start = res if _usable(res) else None
     return out
 
 
@@ -155,6 +198,29 @@ def _check(sections, tolerance, continuity, executor, options):
             raise ElasticaError("sections[%d] holds a non-finite coordinate" % i)
         out.append(arr)
     return out, tol
+
+
+def _reconciling(results):
+    """The sweeps that make the family consistent: every block holding a section with
+    fewer pieces than the most, m, outwards from the nearest section with m; when the
+    counts agree, the block before every jump of a join, back from the section after it."""
+    counts = [len(r) for r in results]
+    m = max(counts)
+    jobs = []
+    parts = blocks(len(results))
+    for block in parts:
+        if any(counts[i] != m for i in block):
+            anchor = _nearest_with(counts, m, block)
+            jobs += [(walk, results[anchor]) for walk in _orders_from(anchor, block)]
+    if jobs:
+        return jobs
+    swept = set()
+    for j in join_jumps(results):
+        block = next(b for b in parts if j in b)
+        if block[0] not in swept:
+            swept.add(block[0])
+            jobs.append(([i for i in reversed(block) if i <= j], results[j + 1]))
+    return jobs
 
 
 def _nearest_with(counts, m, block):
@@ -211,14 +277,7 @@ def rationalize_sections(sections, tolerance, *, continuity="G1", executor=None,
     for bad in (i for i, r in enumerate(results) if isinstance(r, ElasticaError)):
         raise ElasticaError("sections[%d]: %s" % (bad, results[bad]))
     for _ in range(ROUNDS):
-        counts = [len(r) for r in results]
-        m = max(counts)
-        jobs = []
-        for block in blocks(n):
-            if all(counts[i] == m for i in block):
-                continue
-            anchor = _nearest_with(counts, m, block)
-            jobs += [(walk, results[anchor]) for walk in _orders_from(anchor, block)]
+        jobs = _reconciling(results)
         if not jobs:
             break
         run(jobs)
@@ -231,6 +290,7 @@ def _result(results, tol, continuity, seconds, warm):
     counts = [len(r) for r in results]
     same = len(set(counts)) == 1
     missed = [i for i, r in enumerate(results) if not r.converged]
+    jumps = join_jumps(results) if same else []
     max_dist = float(max(r.max_distance for r in results))
     if not same:
         m = max(counts)
@@ -239,12 +299,17 @@ def _result(results, tol, continuity, seconds, warm):
                    % (m, _listed(short), _listed(sorted({counts[i] for i in short}))))
     elif missed:
         message = "sections %s miss the tolerance %g" % (_listed(missed), tol)
+    elif jumps:
+        message = ("%d pieces in every section, but a join jumps between sections %s "
+                   "(the segmentation changes there: no blade follows it)"
+                   % (counts[0], _listed(["%d and %d" % (j, j + 1) for j in jumps])))
     else:
         message = ("%d sections, %d pieces each, within %g (largest distance %.3g)"
                    % (len(results), counts[0], tol, max_dist))
     return SectionsResult(
         sections=list(results), pieces=counts[0] if same else None, max_distance=max_dist,
-        tolerance=tol, continuity=continuity, converged=same and not missed, message=message,
+        tolerance=tol, continuity=continuity, converged=same and not missed and not jumps,
+        message=message, join_jumps=jumps,
         table=blade_table(results), blade_changes=blade_changes(results) if same else [],
         join_moves=join_moves(results) if same else [], seconds=list(seconds), warm=list(warm))
 
