@@ -15,7 +15,7 @@ import FreeCADGui as Gui
 from PySide import QtGui
 
 from ..app import design_api, design_curve, design_feature
-from . import coin_lines, resources
+from . import coin_lines, quantity, resources
 
 CREATE = ("both", "sketch", "feature")
 PREVIEW_COLOR = (0.55, 0.2, 0.7)
@@ -29,6 +29,7 @@ class DesignTaskPanel:
         self.design = None
         self.node = self.graph = None
         self.form = resources.load_ui("design_panel")
+        quantity.unit_fields(self.form, {"startAngleBox": "deg", "endAngleBox": "deg"})
         self.form.setWindowIcon(QtGui.QIcon(resources.icon("ElasticaBetweenEnds")))
         self.form.picksLabel.setText("From <b>%s.%s</b> to <b>%s.%s</b>" % tuple(
             html.escape(t) for t in (first[0].Label, first[1], second[0].Label, second[1])))

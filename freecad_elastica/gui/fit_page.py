@@ -1,8 +1,9 @@
 """The single-elastica page of the fit task panel (resources/ui/fit_panel.ui).
 
-It fits as soon as it is shown and after "Fit again", in a thread
-(fit_worker; a busy bar shows meanwhile, and OK pressed then applies the fit
-when it ends); the 3D view shows a preview that is not part of the
+It fits as soon as it is shown, after "Fit again" and a moment after any
+option that changes the fit is changed (``live``: no button needed), in a
+thread (fit_worker; a busy bar shows meanwhile, and OK pressed then applies
+the fit when it ends); the 3D view shows a preview that is not part of the
 document, so Cancel leaves nothing behind.  Only the engine runs in the
 thread: sampling the source and writing the B-spline stay in the GUI thread.
 The panel (task_panel.FitTaskPanel) owns the buttons and the transaction.
@@ -16,7 +17,7 @@ import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
 from ..app import api, edges_in, fit_feature, fitting, geometry_out
-from . import fit_worker, preferences, preview, resources
+from . import fit_worker, live, preferences, preview, quantity, resources
 
 #: what the results mean, shown as the results' tooltip
 RESULTS_TIP = (
@@ -70,6 +71,8 @@ def result_rows(v, tolerance):
 
 #: options that change the fit itself (not only how it is written)
 FIT_KEYS = ("model", "samples", "tolerance", "fix_endpoints", "fix_tangents", "segments", "max_iter")
+#: pause after the last change of an option before the live refit (ms)
+LIVE_DELAY_MS = 250
 
 
 class SinglePage:
@@ -81,6 +84,7 @@ class SinglePage:
         self.fit, self.fit_key = None, None
         self.preview = preview.Preview()
         self.form = resources.load_ui("fit_panel")
+        quantity.unit_fields(self.form, {"toleranceBox": "mm"})
         if model == "discrete":
             self.icon, self.title = "FitDiscreteElastica", "Fit Discrete Elastica"
         opts = fitting.options(model=model, **preferences.fit_defaults()) if feature is None \
@@ -94,13 +98,17 @@ class SinglePage:
             vobj = feature.ViewObject
             self.form.showCombBox.setChecked(bool(getattr(vobj, "ShowComb", False)))
             self.form.showSourceCombBox.setChecked(bool(getattr(vobj, "ShowSourceComb", False)))
-        self.job, self.then = None, None
+        self.job, self.then, self.job_key = None, None, None
         self.form.progressBar.hide()
         self.form.fitButton.clicked.connect(self.refit)
         self.form.modelBox.currentIndexChanged.connect(self.model_changed)
         self.form.showCombBox.toggled.connect(self.redraw)
         self.form.showSourceCombBox.toggled.connect(self.redraw)
         self.model_changed()
+        f = self.form
+        self.live = live.LiveRefit([f.modelBox, f.samplesBox, f.segmentsBox, f.toleranceBox,
+                                    f.fixEndpointsBox, f.fixTangentsBox], self.live_refit,
+                                   LIVE_DELAY_MS)
 
     # widgets <-> options
     def set_widgets(self, opts):
@@ -134,14 +142,25 @@ class SinglePage:
     # shown and hidden by the panel's mode box
     def activate(self):
         """A single fit takes a second or two: fit at once when the page is shown."""
+        self.live.enabled = True
         if self.fit is None:
             self.refit()
         else:
             self.redraw()
 
     def deactivate(self):
+        self.live.stop()
         self.stop()
         self.preview.clear()
+
+    def live_refit(self):
+        """An option changed: refit unless the fit shown (or running) has these options."""
+        try:
+            key = tuple(self.options()[k] for k in FIT_KEYS)
+        except ValueError:
+            key = None                  # refit shows what is wrong
+        if key is None or key != (self.job_key if self.job is not None else self.fit_key):
+            self.refit()
 
     # fitting
     def refit(self):
@@ -162,6 +181,7 @@ class SinglePage:
         points = curve.points
         self.job = fit_worker.EngineJob(lambda: fitting.run_engine(points, opts),
                                         lambda reply: self._job_done(reply, curve, opts))
+        self.job_key = tuple(opts[k] for k in FIT_KEYS)
         self.form.progressBar.show()
         self.form.resultsLabel.setText("Fitting…")
         self.redraw()

@@ -2,11 +2,13 @@
 
 Shown by Fit Piecewise Elastica, by the panel's mode box, and when editing a
 feature in piecewise mode (an ElasticaFit, or an older ElasticaPiecewise).
-A piecewise fit can take a minute, so the page fits when "Fit" is pressed
-(or on OK when it has not fitted yet), never on every change, and the fit
-runs in another process (fit_worker): a busy bar, the time and the single
-fits tried so far show meanwhile, "Stop" (or Cancel, or leaving the page)
-kills it; OK pressed during a fit applies the fit when it ends.  The pieces
+A piecewise fit can take a minute, so the page does not fit when shown; it
+fits when "Fit" is pressed, on OK when it has not fitted yet, and a moment
+after an option that changes the fit is changed (``live``: the running fit
+is killed and the new one started).  The fit runs in another process
+(fit_worker): a busy bar, the time and the single fits tried so far show
+meanwhile, "Stop" (or Cancel, or leaving the page) kills it; OK pressed
+during a fit applies the fit when it ends.  The pieces
 are drawn as a preview outside the document and listed in the segment
 table, which "Export" writes as CSV or JSON.  The panel
 (task_panel.FitTaskPanel) owns the buttons and the transaction.  The model
@@ -24,7 +26,7 @@ import FreeCADGui as Gui
 from PySide import QtCore, QtGui
 
 from ..app import piecewise_api, piecewise_fit, piecewise_input
-from . import coin_lines, fit_worker, preferences, resources
+from . import coin_lines, fit_worker, live, preferences, quantity, resources
 
 #: table columns shown (the export writes all of them)
 SHOWN = ("index", "length", "k", "start_angle_deg", "end_angle_deg", "min_bend_radius",
@@ -43,6 +45,9 @@ HEADER_TIPS = ("Piece number, from the start of your curve",
 CONTINUITY_WORDS = {"G0": "G0: pieces share their ends", "G1": "G1: shared ends and tangents",
                     "G2": "G2: shared ends, tangents and curvature"}
 COLORS = ((0.1, 0.4, 0.85), (0.1, 0.6, 0.3))
+#: pause after the last change of an option before the live refit (ms): longer than
+#: the single page's, a piecewise fit is dearer to start and to throw away
+LIVE_DELAY_MS = 600
 
 
 def release_items(table):
@@ -98,6 +103,7 @@ class PiecewisePage:
         self.fit, self.fit_opts = None, None
         self.preview = PiecewisePreview()
         self.form = resources.load_ui("piecewise_panel")
+        quantity.unit_fields(self.form, {"toleranceBox": "mm", "maxLengthBox": "mm"})
         # a feature holds the piecewise options under its class's names (Proxy.piecewise)
         self.props = getattr(getattr(feature, "Proxy", None), "piecewise", None)
         self.add_model_box(feature is None or "model" in self.props.property_of)
@@ -122,6 +128,11 @@ class PiecewisePage:
         self.form.fitButton.clicked.connect(self.refit)
         self.form.stopButton.clicked.connect(self.stop)
         self.form.exportButton.clicked.connect(self.export)
+        f = self.form
+        self.live = live.LiveRefit([f.toleranceBox, f.continuityBox, self.model_box, f.samplesBox,
+                                    f.maxSegmentsBox, f.holdEndsBox, f.noInflectionBox,
+                                    f.maxCurvatureBox, f.maxLengthBox], self.live_refit,
+                                   LIVE_DELAY_MS)
 
     def add_model_box(self, enabled):
         self.model_box = QtGui.QComboBox(self.form.fitGroup)
@@ -134,9 +145,11 @@ class PiecewisePage:
 
     # shown and hidden by the panel's mode box
     def activate(self):
+        self.live.enabled = True
         self.preview.show(self.fit)  # no fit here: it can take a minute, "Fit" starts it
 
     def deactivate(self):
+        self.live.stop()
         self.stop(quiet=True)
         self.preview.clear()
 
@@ -168,6 +181,16 @@ class PiecewisePage:
             hold_ends=f.holdEndsBox.isChecked(), no_inflection=f.noInflectionBox.isChecked(),
             max_curvature=f.maxCurvatureBox.value(), max_length=f.maxLengthBox.value(),
             spline_tolerance=self.spline_tolerance, construction=f.constructionBox.isChecked())
+
+    def live_refit(self):
+        """An option changed: refit unless the fit shown (or running) has these options."""
+        try:
+            opts = self.options()
+        except ValueError:
+            opts = None                 # refit shows what is wrong
+        running = self.job is not None and self.job_opts == opts
+        if opts is None or not (running or (self.job is None and self._same_fit(opts))):
+            self.refit()
 
     def _same_fit(self, opts):
         if self.fit is None or self.fit_opts is None:

@@ -66,6 +66,19 @@ def main():
     text = form.findChild(__import__("PySide").QtGui.QLabel, "resultsLabel").text()
     check("panel shows the distance to the curve, in mm, and the residuals",
           "largest distance to your curve" in text and " mm" in text and "R4" in text, text[:80])
+    # live preview: an option changed refits after a moment, no button pressed
+    QtGui = __import__("PySide").QtGui
+    label = form.findChild(QtGui.QLabel, "resultsLabel")
+    guikit.number(form, "toleranceBox").setValue(0.0037)
+    bar = form.findChild(QtGui.QProgressBar, "progressBar")
+    started = guikit.wait_until(lambda: bar.isVisible() or "tolerance 0.0037 mm" in label.text(), 10)
+    settle()
+    check("live: a changed tolerance refits without Fit", started
+          and "tolerance 0.0037 mm" in label.text(), label.text()[:200])
+    guikit.number(form, "toleranceBox").setValue(0.001)
+    guikit.wait_until(lambda: "tolerance 0.001 mm" in label.text(), 30)
+    settle()
+    check("live: and back", "tolerance 0.001 mm" in label.text(), label.text()[:200])
     form.findChild(__import__("PySide").QtGui.QCheckBox, "showCombBox").setChecked(True)
     settle()
     os.makedirs(OUT, exist_ok=True)

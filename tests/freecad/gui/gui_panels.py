@@ -125,6 +125,23 @@ def fits_and_explains(name, form):
     guikit.shot("panel_%s_270px.png" % name)
 
 
+#: what a length field may end with: FreeCAD shows the unit its schema prefers for the value
+#: (0.001 mm reads "1.00 µm")
+LENGTH_UNITS = ("mm", "µm", "nm", "cm", "m", "in", "\"", "ft", "'")
+
+
+def unit_fields(name, form, units):
+    """Lengths and angles in FreeCAD's unit-aware fields, showing their unit; a value typed
+    in another unit is read in mm."""
+    for field, unit in units.items():
+        box = guikit.number(form, field)
+        text = box.text().strip() if box is not None else ""
+        shown = text.endswith(LENGTH_UNITS) if unit == "mm" else text.endswith(unit)
+        check("%s: %s is a Gui::QuantitySpinBox showing its unit" % (name, field),
+              box is not None and box.quantity and shown,
+              box and (box.widget.metaObject().className(), text))
+
+
 def panels_at_default_width(doc):
     from PySide import QtGui
     from tests.freecad import support
@@ -142,6 +159,7 @@ def panels_at_default_width(doc):
                                           120))
     form, buttons = guikit.panel("ElasticaTaskPanel")
     fits_and_explains("fit", form)
+    unit_fields("fit", form, {"toleranceBox": "mm"})
     results = guikit.visible("QLabel", "resultsLabel")[0]  # the shown page's
     text, tip = results.text(), results.toolTip()
     check("fit: results in words, with units", "largest distance to your curve" in text
@@ -158,6 +176,7 @@ def panels_at_default_width(doc):
     bar = page.findChild(QtGui.QProgressBar, "progressBar")
     wait_until(lambda: not bar.isVisible(), 300)
     fits_and_explains("piecewise", form)
+    unit_fields("piecewise", page, {"toleranceBox": "mm", "maxLengthBox": "mm"})
     table = page.findChild(QtGui.QTableWidget, "segmentTable")
     heads = [table.horizontalHeaderItem(j).text() for j in range(table.columnCount())]
     check("piecewise: table headers with units", "length (mm)" in heads
@@ -171,6 +190,7 @@ def panels_at_default_width(doc):
     settle()
     form, buttons = guikit.panel("ElasticaDesignPanel")
     fits_and_explains("design", form)
+    unit_fields("design", form, {"startAngleBox": "°", "endAngleBox": "°"})
     guikit.press(buttons, "Cancel")
 
 
@@ -271,11 +291,11 @@ def preferences_apply(doc):
     guikit.select((s_arcs_sketch(doc),))
     Gui.runCommand("Elastica_FitPiecewise")
     settle()
-    tol = guikit.visible("QDoubleSpinBox", "toleranceBox")
+    tol = guikit.visible_number("toleranceBox")
     cont = guikit.visible("QComboBox", "continuityBox")
     check("preferences: a new piecewise fit starts with tolerance and continuity",
-          tol and abs(tol[0].value() - 0.2) < 1e-12 and cont and cont[0].currentText() == "G2",
-          (tol and tol[0].value(), cont and cont[0].currentText()))
+          tol and abs(tol.value() - 0.2) < 1e-12 and cont and cont[0].currentText() == "G2",
+          (tol and tol.value(), cont and cont[0].currentText()))
     form, buttons = guikit.panel("ElasticaTaskPanel")
     guikit.press(buttons, "Cancel")
     feat = freecad_elastica.make_fit(sk)

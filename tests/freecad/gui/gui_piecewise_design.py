@@ -76,6 +76,16 @@ def piecewise(doc):
     bar = form.findChild(QtGui.QProgressBar, "progressBar")
     check("piecewise: fitting in the background", bar.isVisible())
     check("piecewise: the fit ends", wait_until(lambda: not bar.isVisible(), 300))
+    # live preview: a changed tolerance refits after a moment, no button pressed
+    label = form.findChild(QtGui.QLabel, "resultsLabel")
+    tol_box = guikit.number(form, "toleranceBox")
+    tol = round(tol_box.value() * 1.5, 5)
+    tol_box.setValue(tol)
+    want = "(tolerance %g mm)" % tol
+    check("piecewise: live refit starts", wait_until(lambda: bar.isVisible() or want in label.text(), 10))
+    wait_until(lambda: not bar.isVisible(), 300)
+    check("piecewise: live refit shows the new tolerance's fit", want in label.text(),
+          label.text()[:200])
     table = form.findChild(QtGui.QTableWidget, "segmentTable")
     rows = table.rowCount()
     check("piecewise: the table lists the pieces", rows >= 2, rows)

@@ -74,7 +74,7 @@ def open_panel(doc, sk):
     Gui.runCommand("Elastica_FitPiecewise")
     settle()
     form, buttons = panel("ElasticaPiecewisePanel")
-    form.findChild(QtGui.QDoubleSpinBox, "toleranceBox").setValue(0.5)
+    guikit.number(form, "toleranceBox").setValue(0.5)
     form.findChild(QtGui.QSpinBox, "samplesBox").setValue(200)
     return form, buttons
 

@@ -104,3 +104,40 @@ def run(main, result_name):
             App.closeDocument(d)
         sys.stdout.flush()
         os._exit(code)
+
+
+class Number:
+    """A panel's number field by name: a plain spin box, or FreeCAD's Gui::QuantitySpinBox
+    (its value in its own unit, mm or degrees, through the rawValue property)."""
+
+    def __init__(self, widget):
+        self.widget = widget
+        self.quantity = widget.metaObject().className() == "Gui::QuantitySpinBox"
+
+    def value(self):
+        return float(self.widget.property("rawValue")) if self.quantity else self.widget.value()
+
+    def setValue(self, value):
+        if self.quantity:
+            self.widget.setProperty("rawValue", float(value))
+        else:
+            self.widget.setValue(value)
+
+    def text(self):
+        from PySide import QtGui
+        edit = self.widget.findChild(QtGui.QLineEdit)
+        return edit.text() if edit is not None else ""
+
+
+def number(parent, name):
+    """``Number`` of the spin box ``name`` under ``parent`` (None if there is none)."""
+    from PySide import QtGui
+    found = [w for w in parent.findChildren(QtGui.QAbstractSpinBox, name)]
+    found.sort(key=lambda w: not w.isVisible())      # the shown page's first
+    return Number(found[0]) if found else None
+
+
+def visible_number(name):
+    """``Number`` of the visible spin box ``name`` (None if none is shown)."""
+    found = visible("QAbstractSpinBox", name)
+    return Number(found[0]) if found else None
