@@ -31,6 +31,8 @@ from PySide import QtCore
 
 #: seconds to wait for a killed job to be gone
 KILL_WAIT = 1.0
+#: how often the time shown for a fit in another process ticks (ms)
+CLOCK_MS = 500
 
 
 def _package_root():
@@ -96,12 +98,26 @@ class EngineJob:
         proc.start(python, ["-m", "freecad_elastica.app.engine_job"])
         proc.write(QtCore.QByteArray(pickle.dumps(self.request, protocol=pickle.HIGHEST_PROTOCOL)))
         proc.closeWriteChannel()
+        if self.on_progress:
+            # the time shown ticks on its own: a process slow to start (a loaded machine) or
+            # between two progress lines still shows that the fit goes on
+            self.clock = QtCore.QTimer()
+            self.clock.setInterval(CLOCK_MS)
+            self.clock.timeout.connect(self._tick)
+            self.clock.start()
+
+    def _tick(self):
+        if self._cancelled or not self.running:
+            self.clock.stop()
+        else:
+            self.on_progress(self.fits, self.elapsed())
 
     def cancel(self):
         """Stop the job (within KILL_WAIT seconds); nothing is reported afterwards."""
         self._cancelled = True
-        if getattr(self, "timer", None) is not None:
-            self.timer.stop()
+        for timer in (getattr(self, "timer", None), getattr(self, "clock", None)):
+            if timer is not None:
+                timer.stop()
         proc = self.process
         if proc is not None and proc.state() != QtCore.QProcess.NotRunning:
             proc.kill()
@@ -123,6 +139,8 @@ class EngineJob:
                 App.Console.PrintLog("Elastica job: %s\n" % line.decode(errors="replace"))
 
     def _finished(self, *args):
+        if getattr(self, "clock", None) is not None:
+            self.clock.stop()
         if self._cancelled:
             return
         proc = self.process
