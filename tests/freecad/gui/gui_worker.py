@@ -21,15 +21,21 @@ import FreeCADGui as Gui  # noqa: E402
 JOB = b"freecad_elastica.app.engine_job"
 
 
+def _parent(pid):
+    with open("/proc/%s/stat" % pid, "rb") as f:
+        return int(f.read().rsplit(b")", 1)[1].split()[1])
+
+
 def jobs():
-    """Pids of running engine jobs (read from /proc: independent of the panel)."""
+    """Pids of this FreeCAD's running engine jobs (read from /proc: independent of the
+    panel; only its own children, so that another FreeCAD on the machine does not count)."""
     found = []
     for pid in os.listdir("/proc"):
         try:
             with open("/proc/%s/cmdline" % pid, "rb") as f:
-                if JOB in f.read():
+                if JOB in f.read() and _parent(pid) == os.getpid():
                     found.append(int(pid))
-        except (OSError, ValueError):
+        except (OSError, ValueError, IndexError):
             pass
     return found
 
