@@ -7,4 +7,5 @@ import FreeCAD
 # runs the headless suite; each test makes and closes its own document.
 FreeCAD.__unit_test__ += ["tests.freecad.TestElasticaApp",
                           "tests.freecad.test_piecewise", "tests.freecad.test_fit_piecewise_mode",
-                          "tests.freecad.test_piecewise_discrete_mode", "tests.freecad.test_design"]
+                          "tests.freecad.test_piecewise_discrete_mode", "tests.freecad.test_design",
+                          "tests.freecad.test_surface"]

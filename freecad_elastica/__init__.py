@@ -13,7 +13,7 @@ from . import engine  # noqa: F401  (pure Python, always there)
 # names served lazily from the FreeCAD-facing package (PEP 562)
 _FREECAD_API = ("fit_edge", "fit_sketch", "make_fit", "make_piecewise_fit",
                 "fit_sketch_piecewise", "export_segment_table", "make_design",
-                "design_between_edges")
+                "design_between_edges", "rationalize_face", "export_surface_table")
 
 
 def __getattr__(name):

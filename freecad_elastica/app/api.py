@@ -23,7 +23,7 @@ from .errors import FitInputError
 
 __all__ = ["fit_edge", "fit_sketch", "make_fit", "FitInputError",
            "fit_sketch_piecewise", "make_piecewise_fit", "export_segment_table",
-           "design_between_edges", "make_design"]
+           "design_between_edges", "make_design", "rationalize_face", "export_surface_table"]
 
 
 #: document name -> depth of open document_change blocks
@@ -197,3 +197,4 @@ def add_fit_feature(source, subnames, fit, name="ElasticaFit"):
 from .piecewise_api import (fit_sketch_piecewise, make_piecewise_fit,  # noqa: E402,F401
                             export_segment_table)
 from .design_api import design_between_edges, make_design  # noqa: E402,F401
+from .surface_api import rationalize_face, export_surface_table  # noqa: E402,F401

@@ -2,16 +2,20 @@
 
 Imports the engine only, never FreeCAD, so any interpreter with numpy,
 scipy and nlopt runs it.  Protocol (gui/fit_worker.py speaks it): the
-request, pickled, on stdin: ``{"call": "piecewise", "args": (...), "kwargs":
-{...}}``; progress lines ``progress <single fits so far>`` on stderr; the
-reply, pickled, on stdout: ``{"ok": True, "result": ...}`` or ``{"ok":
-False, "error": <class name>, "message": ..., "user_error": bool}``
-(``user_error``: a ValueError, something the designer can fix).
+request, pickled, on stdin: ``{"call": "piecewise" | "sections", "args": (...),
+"kwargs": {...}}`` (``fit_piecewise`` or ``rationalize_sections``); progress
+lines ``progress <single fits so far>`` on stderr; the reply, pickled, on
+stdout: ``{"ok": True, "result": ...}`` or ``{"ok": False, "error": <class
+name>, "message": ..., "user_error": bool}`` (``user_error``: a ValueError,
+something the designer can fix).
 """
 
 import pickle
 import sys
 import traceback
+
+#: the engine calls a job may make
+CALLS = ("piecewise", "sections")
 
 
 def _count_single_fits():
@@ -34,11 +38,14 @@ def _count_single_fits():
 
 def run(request, progress=False):
     """The engine's answer to ``request``; ``progress`` prints progress lines (job process only)."""
-    if request["call"] != "piecewise":
+    if request["call"] not in CALLS:
         raise ValueError("unknown engine call %r" % (request["call"],))
-    from ..engine.piecewise import fit_piecewise
     if progress:
         _count_single_fits()
+    if request["call"] == "sections":  # a surface's family of sections (surface_fit)
+        from ..engine import rationalize_sections
+        return rationalize_sections(*request["args"], **request["kwargs"])
+    from ..engine.piecewise import fit_piecewise
     return fit_piecewise(*request["args"], **request["kwargs"])
 
 
