@@ -2,7 +2,8 @@
 
 Each command is a small class with its resources as attributes; the lists at
 the end decide where it appears.  New commands (Fit Piecewise Elastica,
-Elastica Between Ends) go into ``PIECEWISE_COMMANDS`` and ``DESIGN_COMMANDS``:
+Elastica Between Ends, Rationalize Surface) go into ``PIECEWISE_COMMANDS``,
+``DESIGN_COMMANDS`` and ``SURFACE_COMMANDS``:
 add the class to ``COMMANDS`` and its name to the list, nothing else changes.
 """
 
@@ -121,6 +122,31 @@ class ElasticaBetweenEnds:
         Gui.Control.showDialog(design_panel.DesignTaskPanel(*picks))
 
 
+class RationalizeSurface:
+    """Cut the selected face by parallel planes and fit the sections as one family of
+    elastica chains (an ElasticaSurface feature), the engine in a background process."""
+
+    def GetResources(self):
+        return {"Pixmap": resources.icon("RationalizeSurface"),
+                "MenuText": "Rationalize Surface",
+                "ToolTip": ("Cut the selected face by parallel planes and fit every section by a "
+                            "chain of elastica with the same segmentation (piece i of every "
+                            "section is one blade), lofting each piece through the sections.\n"
+                            "Select one face.  The planes' normal starts as a global axis (see "
+                            "the feature's Normal); 10 sections, tolerance 0.5 mm by default.")}
+
+    def IsActive(self):
+        return App.ActiveDocument is not None and selection.face_pick() is not None
+
+    def Activated(self):
+        from . import surface_job
+        pick = selection.face_pick()
+        if pick is None:
+            App.Console.PrintWarning("Rationalize Surface: select one face\n")
+            return
+        surface_job.start(*pick)
+
+
 #: command name -> class, registered once by :func:`register`
 COMMANDS = {
     "Elastica_FitElastica": FitElastica,
@@ -128,17 +154,19 @@ COMMANDS = {
     "Elastica_ToggleComb": ToggleComb,
     "Elastica_FitPiecewise": FitPiecewiseElastica,
     "Elastica_BetweenEnds": ElasticaBetweenEnds,
+    "Elastica_RationalizeSurface": RationalizeSurface,
 }
 FIT_COMMANDS = ["Elastica_FitElastica", "Elastica_FitDiscreteElastica"]
 PIECEWISE_COMMANDS = ["Elastica_FitPiecewise"]
+SURFACE_COMMANDS = ["Elastica_RationalizeSurface"]
 DESIGN_COMMANDS = ["Elastica_BetweenEnds"]
 DISPLAY_COMMANDS = ["Elastica_ToggleComb"]
 
-TOOLBARS = [("Elastica fit", FIT_COMMANDS + PIECEWISE_COMMANDS),
+TOOLBARS = [("Elastica fit", FIT_COMMANDS + PIECEWISE_COMMANDS + SURFACE_COMMANDS),
             ("Elastica display", DISPLAY_COMMANDS)]
 if DESIGN_COMMANDS:
     TOOLBARS.insert(1, ("Elastica design", DESIGN_COMMANDS))
-MENU = (FIT_COMMANDS + PIECEWISE_COMMANDS + (["Separator"] + DESIGN_COMMANDS if DESIGN_COMMANDS else [])
+MENU = (FIT_COMMANDS + PIECEWISE_COMMANDS + SURFACE_COMMANDS + (["Separator"] + DESIGN_COMMANDS if DESIGN_COMMANDS else [])
         + ["Separator"] + DISPLAY_COMMANDS)
 
 _registered = False

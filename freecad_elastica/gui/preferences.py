@@ -54,3 +54,20 @@ def comb_defaults():
     g = _group()
     return max(g.GetFloat("CombScale", COMB_SCALE), 0.0), max(g.GetInt("CombTeeth", COMB_TEETH), 2)
 
+
+
+#: Rationalize Surface's defaults, read from the same parameter group (no page widgets yet:
+#: set them with App.ParamGet(PATH).SetFloat("SurfaceTolerance", ...) and friends)
+SURFACE_DEFAULTS = {"count": 10, "samples": 200, "tolerance": 0.5}
+
+
+def surface_defaults():
+    """Options of a new Rationalize Surface: sections, samples per section, tolerance (mm),
+    continuity (the piecewise fit's preference)."""
+    g = _group()
+    d = SURFACE_DEFAULTS
+    count = g.GetInt("SurfaceSections", d["count"])
+    return {"count": count if count >= 2 else d["count"],
+            "samples": _positive(g.GetInt("SurfaceSamples", d["samples"]), d["samples"]),
+            "tolerance": _positive(g.GetFloat("SurfaceTolerance", d["tolerance"]), d["tolerance"]),
+            "continuity": piecewise_defaults()["continuity"]}

@@ -44,3 +44,13 @@ def end_picks(found=None):
         if not (sub.startswith("Edge") or sub.startswith("Vertex")) or not edges_in.has_edges(obj):
             return None
     return picks
+
+
+def face_pick(found=None):
+    """(object, "FaceN") when exactly one face of one object is selected, else None."""
+    found = items() if found is None else found
+    if len(found) != 1 or len(found[0][1]) != 1 or not found[0][1][0].startswith("Face"):
+        return None
+    obj, subs = found[0]
+    shape = getattr(obj, "Shape", None)
+    return (obj, subs[0]) if shape is not None and not shape.isNull() else None

@@ -1,7 +1,7 @@
 #!/bin/sh
 # GUI tests: install the add-on into a fresh user Mod folder, start FreeCAD
 # under xvfb-run once per script (gui_fit_command.py, gui_piecewise_design.py,
-# gui_worker.py, gui_panels.py: last, as it sets and then clears preferences).
+# gui_worker.py, gui_surface.py, gui_panels.py: last, as it sets and then clears preferences).
 # Output (screenshots, result*.json, FreeCAD's logs) goes to
 # $ELASTICA_TEST_OUTPUT or test-output/gui.
 set -eu
@@ -14,7 +14,7 @@ trap 'rm -rf "$home"' EXIT
 HOME=$home XDG_DATA_HOME= "$root/tools/install_addon.sh" >/dev/null
 export HOME="$home" ELASTICA_ROOT="$root" ELASTICA_TEST_OUTPUT="$out" QTWEBENGINE_DISABLE_SANDBOX=1
 failed=0
-for pair in gui_fit_command:result gui_piecewise_design:result_piecewise_design gui_worker:result_worker gui_panels:result_panels; do
+for pair in gui_fit_command:result gui_piecewise_design:result_piecewise_design gui_worker:result_worker gui_surface:result_surface gui_panels:result_panels; do
     script=${pair%%:*}
     result=${pair#*:}
     status=0
