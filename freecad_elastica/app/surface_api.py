@@ -35,13 +35,14 @@ def _face_source(face, doc):
 
 
 def rationalize_face(face, normal, count, tolerance, continuity="G1", samples=200, doc=None,
-                     name="ElasticaSurface"):
+                     name="ElasticaSurface", spacing=None):
     """Create the parametric ``ElasticaSurface`` for ``face``; return it.
 
     ``normal``: the cutting planes' normal (a vector or 3 numbers); ``count``
     planes spread over the face's extent along it; ``tolerance`` (mm) the
     largest distance of each section from its chain; ``continuity`` "G0",
-    "G1" or "G2"; ``samples`` points per section.  A bare ``Part.Face`` is
+    "G1" or "G2"; ``samples`` points per section; ``spacing`` (mm), if given,
+    replaces ``count``: one plane every ``spacing``, centred on the face.  A bare ``Part.Face`` is
     first added to ``doc`` (default: the active document) as a Part::Feature
     "SurfaceSource", in the same undo step.  The fit runs before the
     document is touched; the feature then recomputes whenever the face
@@ -51,7 +52,7 @@ def rationalize_face(face, normal, count, tolerance, continuity="G1", samples=20
     part_face = face if src is None else surface_feature.source_face(src, subs)
     normal = App.Vector(*surface_sections.unit_normal(normal).tolist())
     opts = surface_fit.options(count=count, tolerance=tolerance, continuity=continuity,
-                               samples=samples)
+                               samples=samples, spacing=spacing or 0.0)
     fit = surface_fit.fit_face(part_face, normal, opts)
     return add_surface_feature(doc, src, subs, normal, fit, name, bare_face=part_face)
 

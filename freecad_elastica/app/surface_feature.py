@@ -21,7 +21,7 @@ failure: its pieces are shown without lofts, ``Converged`` is false and
 import FreeCAD as App
 import Part
 
-from . import surface_fit, surface_sections
+from . import surface_fit
 from .errors import FitInputError, RecomputeError
 from .feature_properties import add_missing_properties
 
@@ -33,6 +33,8 @@ INPUTS = (
      "stacked along)", None),
     ("App::PropertyInteger", "Sections", "Number of parallel planes across the face's extent "
      "along Normal (at least 2)", "count"),
+    ("App::PropertyLength", "Spacing", "Distance between neighbouring planes; 0 = use Sections "
+     "(when > 0 the planes are centred on the face and Sections is not used)", "spacing"),
     ("App::PropertyInteger", "Samples", "Points per section given to the fit", "samples"),
     ("App::PropertyLength", "Tolerance", "Largest distance of every section from its chain of "
      "elastica", "tolerance"),
@@ -129,8 +131,7 @@ class ElasticaSurface:
         try:
             opts = options_of(obj)
             face = linked_face(obj)
-            sections = surface_sections.cut(face, obj.Normal, count=opts["count"],
-                                            samples=opts["samples"])
+            sections = surface_fit.cut(face, obj.Normal, opts)
             key = inputs_key(sections, opts)
             cache = getattr(self, "cache", None)
             result = cache[1] if cache is not None and cache[0] == key else \

@@ -26,7 +26,8 @@ from .errors import FitInputError
 
 CONTINUITIES = ("G0", "G1", "G2")
 #: default options of a new surface feature (tolerance in mm)
-DEFAULTS = {"count": 10, "samples": 200, "tolerance": 0.5, "continuity": "G1"}
+#: (``spacing`` > 0 replaces ``count``: one plane every ``spacing`` mm, centred on the face)
+DEFAULTS = {"count": 10, "samples": 200, "tolerance": 0.5, "continuity": "G1", "spacing": 0.0}
 #: each piece's B-spline stays within this fraction of the tolerance from its elastica
 SPLINE_FRACTION = 0.05
 #: grid (per direction) of the loft deviation's sample points
@@ -35,7 +36,7 @@ SOURCE_GRID = 15
 
 
 def options(**given):
-    """Checked options: ``count``, ``samples``, ``tolerance``, ``continuity``."""
+    """Checked options: ``count``, ``samples``, ``tolerance``, ``continuity``, ``spacing``."""
     unknown = sorted(set(given) - set(DEFAULTS))
     if unknown:
         raise FitInputError("unknown option(s) %s; known: %s"
@@ -53,6 +54,14 @@ def options(**given):
         raise FitInputError("the tolerance must be a positive length (mm); got %r"
                             % (opts["tolerance"],))
     opts["tolerance"] = tol
+    try:
+        spacing = float(getattr(opts["spacing"], "Value", opts["spacing"]) or 0.0)
+    except (TypeError, ValueError):
+        spacing = math.nan
+    if not (math.isfinite(spacing) and spacing >= 0):
+        raise FitInputError("the spacing must be a length >= 0 (0: use the count); got %r"
+                            % (opts["spacing"],))
+    opts["spacing"] = spacing
     for key in ("count", "samples"):
         try:
             opts[key] = int(opts[key])
@@ -161,10 +170,16 @@ def _grid(face, m):
     return np.array(out, dtype=float).reshape(-1, 3)
 
 
+def cut(face, normal, opts):
+    """The face's sections for ``opts`` (by count, or by spacing when it is > 0)."""
+    return surface_sections.cut(face, normal, count=opts["count"], samples=opts["samples"],
+                                spacing=opts["spacing"] or None)
+
+
 def fit_face(face, normal, opts, result=None):
     """Cut ``face``, fit its sections (or take ``result``, a SectionsResult of these very
     sections) and return the SurfaceFit; no document change."""
-    sections = surface_sections.cut(face, normal, count=opts["count"], samples=opts["samples"])
+    sections = cut(face, normal, opts)
     if result is None:
         result = run_engine(sections, opts)
     return SurfaceFit(face, sections, result, opts)

@@ -37,7 +37,7 @@ def start(obj, sub, **given):
         face = surface_feature.source_face(obj, [sub])
         normal = given.pop("normal", None) or surface_sections.default_normal(face)
         opts = surface_fit.options(**dict(preferences.surface_defaults(), **given))
-        sections = surface_sections.cut(face, normal, count=opts["count"], samples=opts["samples"])
+        sections = surface_fit.cut(face, normal, opts)
     except ValueError as exc:  # FitInputError, ElasticaError: the user can fix these
         App.Console.PrintError("Rationalize Surface: %s\n" % exc)
         _status("Rationalize Surface: %s" % exc, 15000)
@@ -120,7 +120,8 @@ class SurfaceRun:
         record = getattr(Gui, "doCommandSkip", None) or (lambda line: App.Console.PrintLog(line + "\n"))
         o = self.opts
         record("import freecad_elastica")
+        spacing = ", spacing=%r" % o["spacing"] if o["spacing"] else ""
         record("freecad_elastica.rationalize_face((App.getDocument(%r).getObject(%r), %r), %r, %r, "
-               "%r, continuity=%r, samples=%r)"
+               "%r, continuity=%r, samples=%r%s)"
                % (self.obj.Document.Name, self.obj.Name, self.sub, tuple(self.normal), o["count"],
-                  o["tolerance"], o["continuity"], o["samples"]))
+                  o["tolerance"], o["continuity"], o["samples"], spacing))

@@ -42,7 +42,7 @@ class TestPackage(unittest.TestCase):
     def test_an_icon_for_every_command_and_the_workbench(self):
         src = open(os.path.join(ROOT, "freecad_elastica", "gui", "commands.py")).read()
         names = ["ElasticaWorkbench", "ElasticaFit", "FitElastica", "FitDiscreteElastica",
-                 "CurvatureComb"]
+                 "CurvatureComb", "RationalizeSurface"]
         for name in names:
             path = os.path.join(ROOT, "resources", "icons", name + ".svg")
             dom = xml.dom.minidom.parse(path)

@@ -210,6 +210,13 @@ class TestSections(unittest.TestCase):
         self.assertIn("plane 1 cuts the face in 2 wires", secs.warnings[0])
         self.assertAlmostEqual(secs.wires[1].Length, max(w.Length for w in holed.slice(V(*NORMAL), 30.0)))
 
+    def test_spacing(self):
+        # 96 % of the 60 mm width is 57.6 mm: 6 planes 10 mm apart, centred at y = 30
+        secs = surface_sections.cut(wave_face(), NORMAL, spacing=10.0, samples=20)
+        np.testing.assert_allclose(secs.offsets, [5, 15, 25, 35, 45, 55], atol=1e-6)
+        with self.assertRaises(FitInputError):
+            surface_sections.cut(wave_face(), NORMAL, spacing=59.0, samples=20)
+
     def test_default_normal_cuts_along_the_long_side(self):
         self.assertEqual(surface_sections.default_normal(wave_face()), (0.0, 1.0, 0.0))
 
@@ -245,6 +252,21 @@ class TestSurfaceFeature(DocTestCase):
         obj.Sections = 3  # and back
         self.doc.recompute()
         self.assertTrue(obj.Status.startswith("ok"), obj.Status)
+
+    def test_spacing_and_reopen(self):
+        src = roof(self.doc, **GENTLE)
+        obj = self.make(src, spacing=20.0)  # 57.6 mm: planes at y = 10, 30, 50
+        self.assertEqual((obj.SectionCount, obj.Spacing.Value), (3, 20.0))
+        ys = sorted(by_plane(parts(obj)[0], np.array([10.0, 30.0, 50.0])))
+        self.assertEqual(ys, [0, 1, 2])
+        table, n_edges = obj.Table, len(parts(obj)[0])
+        obj = self.reopen(obj, "surface.FCStd")
+        self.assertEqual(type(obj.Proxy).__name__, "ElasticaSurface")
+        self.assertEqual((obj.Table, len(parts(obj)[0])), (table, n_edges))
+        obj.touch()
+        self.doc.recompute()  # fits again (nothing kept in memory across a reopen)
+        self.assertTrue(obj.Status.startswith("ok"), obj.Status)
+        self.assertEqual(len(parts(obj)[0]), n_edges)
 
     def test_undo_removes_the_feature_and_keeps_the_source(self):
         self.doc.UndoMode = 1
