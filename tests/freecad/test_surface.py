@@ -200,6 +200,10 @@ class TestSections(unittest.TestCase):
             np.testing.assert_allclose(secs.points3[i] @ n, d, atol=1e-6)
         self.assertAlmostEqual(float(secs.u @ n), 0.0)
         self.assertAlmostEqual(float(np.cross(secs.u, secs.v) @ n), 1.0)
+        for i in range(len(secs)):  # the placement maps the plane's 2-D points back
+            pl = secs.placement(i)
+            back = np.array([tuple(pl.multVec(V(x, y, 0))) for x, y in secs.points2[i]])
+            np.testing.assert_allclose(back, secs.points3[i], atol=1e-9)
 
     def test_several_wires_take_the_longest_and_warn(self):
         face = wave_face()
@@ -267,6 +271,25 @@ class TestSurfaceFeature(DocTestCase):
         self.doc.recompute()  # fits again (nothing kept in memory across a reopen)
         self.assertTrue(obj.Status.startswith("ok"), obj.Status)
         self.assertEqual(len(parts(obj)[0]), n_edges)
+
+    def test_unequal_piece_counts_show_pieces_without_lofts(self):
+        import dataclasses
+        from unittest import mock
+        from freecad_elastica.app import surface_fit
+        real = surface_fit.run_engine
+
+        def unequal(*args, **kw):  # the engine's answer as if the counts had stayed unequal
+            return dataclasses.replace(real(*args, **kw), pieces=None, converged=False,
+                                       message="the sections could not all be given 2 pieces")
+        src = roof(self.doc, **GENTLE)
+        with mock.patch.object(surface_fit, "run_engine", side_effect=unequal):
+            obj = self.make(src)
+        self.assertTrue(obj.Status.startswith("not converged: the sections could not"), obj.Status)
+        self.assertNotIn("Invalid", obj.State)
+        edges, faces = parts(obj)
+        self.assertEqual((len(edges), len(faces), obj.Pieces, obj.LoftDeviation.Value),
+                         (3, 0, 0, 0.0))
+        self.assertIn("no lofts", obj.Status)
 
     def test_undo_removes_the_feature_and_keeps_the_source(self):
         self.doc.UndoMode = 1
