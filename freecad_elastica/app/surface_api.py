@@ -82,6 +82,20 @@ def add_surface_feature(doc, src, subs, normal, fit, name="ElasticaSurface", bar
     return obj
 
 
+def update_surface_feature(obj, normal, fit):
+    """Give an ElasticaSurface new inputs and their finished SurfaceFit (no second engine
+    run), in one transaction."""
+    from .api import document_change
+    with document_change(obj.Document, "Edit %s" % obj.Label):
+        obj.Normal = App.Vector(*tuple(normal))
+        surface_feature.set_options(obj, fit.opts)
+        obj.Proxy.adopt(fit)
+        obj.Document.recompute()
+        if obj.Status.startswith("failed"):
+            raise FitInputError(obj.Status)
+    return obj
+
+
 def export_surface_table(obj, path):
     """Write the blade table (CSV, one row per section and piece) of an ElasticaSurface."""
     text = getattr(obj, "Table", "")

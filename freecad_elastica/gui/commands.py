@@ -123,8 +123,8 @@ class ElasticaBetweenEnds:
 
 
 class RationalizeSurface:
-    """Cut the selected face by parallel planes and fit the sections as one family of
-    elastica chains (an ElasticaSurface feature), the engine in a background process."""
+    """Open the Rationalize Surface task panel for the selected face (its OK fits the
+    sections as one family in a background process and adds an ElasticaSurface)."""
 
     def GetResources(self):
         return {"Pixmap": resources.icon("RationalizeSurface"),
@@ -139,12 +139,12 @@ class RationalizeSurface:
         return App.ActiveDocument is not None and selection.face_pick() is not None
 
     def Activated(self):
-        from . import surface_job
+        from . import surface_panel
         pick = selection.face_pick()
         if pick is None:
             App.Console.PrintWarning("Rationalize Surface: select one face\n")
             return
-        surface_job.start(*pick)
+        Gui.Control.showDialog(surface_panel.SurfaceTaskPanel(*pick))
 
 
 #: command name -> class, registered once by :func:`register`

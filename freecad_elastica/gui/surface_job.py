@@ -9,7 +9,8 @@ long it has run.  When the answer comes, the ElasticaSurface is added in one
 undo transaction (surface_api.add_surface_feature: the engine does not run
 again) and the call is recorded as a macro line.  Later recomputes (after
 the face or a property changed) fit in the GUI thread, as every feature's
-recompute does.
+recompute does; editing through the task panel (surface_panel) fits in the
+background first and hands the feature the answer.
 """
 
 import traceback
@@ -30,29 +31,53 @@ def _status(text, ms=0):
         mw.statusBar().showMessage(text, ms)
 
 
-def start(obj, sub, **given):
-    """Start Rationalize Surface on ``obj``'s face ``sub`` with the preferences' defaults
-    (``given`` options override them); the SurfaceRun, or None after an input error."""
+def defaults(face):
+    """(normal, options) a new feature starts with: the default axis, the preferences."""
+    return (surface_sections.default_normal(face),
+            surface_fit.options(**preferences.surface_defaults()))
+
+
+def start(obj, sub, normal=None, feature=None, on_finished=None, **given):
+    """Start Rationalize Surface on ``obj``'s face ``sub`` (``normal`` and ``given`` options
+    override the defaults); the SurfaceRun, or None after an input error (reported).
+
+    ``feature``: an ElasticaSurface to update instead of adding one; ``on_finished(run)``
+    is called when the run has ended (``run.feature`` set, or ``run.error``).
+    """
     try:
         face = surface_feature.source_face(obj, [sub])
-        normal = given.pop("normal", None) or surface_sections.default_normal(face)
-        opts = surface_fit.options(**dict(preferences.surface_defaults(), **given))
+        default_normal, opts = defaults(face)
+        normal = tuple(float(c) for c in surface_sections.unit_normal(
+            normal if normal is not None else default_normal))
+        opts = surface_fit.options(**dict(opts, **given))
         sections = surface_fit.cut(face, normal, opts)
     except ValueError as exc:  # FitInputError, ElasticaError: the user can fix these
         App.Console.PrintError("Rationalize Surface: %s\n" % exc)
         _status("Rationalize Surface: %s" % exc, 15000)
+        if on_finished is not None:
+            on_finished(FailedRun(str(exc)))
         return None
-    run = SurfaceRun(obj, sub, face, normal, sections, opts)
+    run = SurfaceRun(obj, sub, face, normal, sections, opts, feature, on_finished)
     run.start()
     return run
+
+
+class FailedRun:
+    """What ``on_finished`` gets when the input was refused before any fit."""
+
+    feature = None
+
+    def __init__(self, error):
+        self.error = error
 
 
 class SurfaceRun:
     """One background fit of a face's sections, ending in a new ElasticaSurface."""
 
-    def __init__(self, obj, sub, face, normal, sections, opts):
+    def __init__(self, obj, sub, face, normal, sections, opts, feature=None, on_finished=None):
         self.obj, self.sub, self.face, self.normal = obj, sub, face, normal
         self.sections, self.opts = sections, opts
+        self.target, self.on_finished = feature, on_finished
         self.feature = None
         self.error = None
         self.job = None
@@ -80,6 +105,7 @@ class SurfaceRun:
         _status(text)
 
     def cancel(self):
+        """Stop the fit; the document was never touched by it (on_finished is not called)."""
         if self.job is not None and self.running:
             self.job.cancel()
             self._finish()
@@ -103,9 +129,12 @@ class SurfaceRun:
             if doc.Name not in App.listDocuments() or doc.getObject(self.obj.Name) is None:
                 raise ValueError("the face's document or object was closed during the fit")
             fit = surface_fit.SurfaceFit(self.face, self.sections, reply["result"], self.opts)
-            self.feature = surface_api.add_surface_feature(doc, self.obj, [self.sub],
-                                                           App.Vector(*self.normal), fit)
-            self.record_macro()
+            if self.target is not None:
+                self.feature = surface_api.update_surface_feature(self.target, self.normal, fit)
+            else:
+                self.feature = surface_api.add_surface_feature(doc, self.obj, [self.sub],
+                                                               App.Vector(*self.normal), fit)
+                self.record_macro()
             _status("%s: %s" % (self.feature.Label, self.feature.Status), 15000)
         except ValueError as exc:
             self.error = str(exc)
@@ -115,6 +144,8 @@ class SurfaceRun:
             self.error = str(exc)
             App.Console.PrintError(traceback.format_exc())
             _status("Rationalize Surface: unexpected error (details in the report view)", 15000)
+        if self.on_finished is not None:
+            self.on_finished(self)
 
     def record_macro(self):
         record = getattr(Gui, "doCommandSkip", None) or (lambda line: App.Console.PrintLog(line + "\n"))

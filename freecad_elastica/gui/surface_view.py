@@ -1,4 +1,4 @@
-"""View provider of ``ElasticaSurface``: icon, colours; no task panel (edit its properties).
+"""View provider of ``ElasticaSurface``: icon, colours, double-click opens its task panel.
 
 Keep the module path and class name: saved documents name them.
 """
@@ -21,8 +21,6 @@ class ViewProviderElasticaSurface(EditableViewProvider):
         vobj.ShapeColor = LOFT_COLOR
         vobj.Transparency = 40
 
-    def doubleClicked(self, vobj):
-        return False  # no task panel: the inputs are the feature's properties
-
-    def setupContextMenu(self, vobj, menu):
-        return None
+    def open_panel(self, obj):
+        from . import surface_panel
+        return surface_panel.open_for(obj)

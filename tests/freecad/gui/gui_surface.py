@@ -1,10 +1,11 @@
 """GUI test of Rationalize Surface, run inside FreeCAD under xvfb-run by tests/freecad/gui/run.sh.
 
-Selects one face of a B-spline wave roof, runs the command (the fit runs in
-a background process: the event loop keeps turning while it does), waits
-for the ElasticaSurface, checks it against the roof (sections x pieces
-edges on their planes, one loft per piece, one undo step), saves
-screenshots, then undoes it.  The preferences' Rationalize Surface
+Selects one face of a B-spline wave roof, runs the command, presses the
+task panel's OK (the fit runs in a background process: the event loop keeps
+turning while it does), waits for the ElasticaSurface, checks it against the
+roof (sections x pieces edges on their planes, one loft per piece, one undo
+step), saves screenshots, edits it through the panel (double-click), checks
+a refused input, then undoes everything.  The preferences' Rationalize Surface
 defaults are set for a quick run and restored afterwards.  Writes
 result_surface.json and exits with 0 only when every check passed.
 """
@@ -20,8 +21,9 @@ import FreeCADGui as Gui
 ROOT = os.environ["ELASTICA_ROOT"]
 sys.path.insert(0, ROOT)
 from tests.freecad.gui import guikit  # noqa: E402
-from tests.freecad.gui.guikit import OUT, check, settle, wait_until  # noqa: E402
+from tests.freecad.gui.guikit import OUT, check, panel, press, settle, wait_until  # noqa: E402
 
+_HELD = []
 PARAMS = "User parameter:BaseApp/Preferences/Mod/Elastica"
 SECTIONS, SAMPLES = 6, 60
 
@@ -38,6 +40,29 @@ def wave_roof(doc):
     obj.Shape = surface.toShape()
     doc.recompute()
     return obj
+
+
+def fits_narrow_combo_view(form, width=270):
+    """The panel in a Combo View of its default width (about 270 px): no horizontal
+    scrolling, the form's minimum width fits (as gui_panels.py checks the other panels)."""
+    from PySide import QtCore, QtGui
+    mw = Gui.getMainWindow()
+    dock = mw.findChild(QtGui.QDockWidget, "Combo View")
+    mw.resizeDocks([dock], [width], QtCore.Qt.Horizontal)
+    settle(5)
+    area = form.parentWidget()
+    while area is not None and not isinstance(area, QtGui.QScrollArea):
+        area = area.parentWidget()
+    room = area.viewport().width()
+    # freeing the scroll area's wrapper would also invalidate the form's (Shiboken drops
+    # the wrappers it sees as its children; gui_panels.py does the same): keep it
+    _HELD.append(area)
+    check("panel fits a %d px Combo View" % width,
+          form.minimumSizeHint().width() <= room and not area.horizontalScrollBar().isVisible(),
+          (form.minimumSizeHint().width(), room))
+    bare = [w.objectName() for cls in ("QAbstractSpinBox", "QComboBox")
+            for w in form.findChildren(getattr(QtGui, cls)) if not w.toolTip().strip()]
+    check("every input has a tooltip", not bare, bare)
 
 
 def main():
@@ -74,18 +99,30 @@ def run_command(surface_job):
 
     names = set(o.Name for o in doc.Objects)
     undo = doc.UndoCount
-    started = time.monotonic()
     Gui.runCommand("Elastica_RationalizeSurface")
+    settle()
+    form, buttons = panel("ElasticaSurfacePanel")
+    check("task panel open", form is not None and buttons is not None)
+    if form is None:
+        return
+    check("panel starts from the defaults: normal Y, the preferences' sections",
+          (form.normalXBox.value(), form.normalYBox.value(), form.normalZBox.value(),
+           form.sectionsBox.value(), form.samplesBox.value()) == (0, 1, 0, SECTIONS, SAMPLES))
+    fits_narrow_combo_view(form)
+    guikit.shot("rationalize_surface_panel.png")
+    started = time.monotonic()
+    press(buttons, "Ok")
     returned = time.monotonic() - started
-    check("command returns while the fit runs in the background",
-          bool(surface_job.RUNNING) and returned < 5.0, "%.2f s" % returned)
     mw = Gui.getMainWindow()
-    Gui.updateGui()
+    check("OK returns while the fit runs in the background, the panel busy",
+          bool(surface_job.RUNNING) and returned < 5.0 and form.progressBar.isVisible(),
+          "%.2f s" % returned)
     check("status bar says it is fitting", "Rationalize Surface: fitting" in
           mw.statusBar().currentMessage(), mw.statusBar().currentMessage())
     check("fit finished", wait_until(lambda: not surface_job.RUNNING, 300, step=0.05),
           "%.1f s" % (time.monotonic() - started))
     settle()
+    check("panel closed", panel("ElasticaSurfacePanel")[0] is None)
     new = [doc.getObject(n) for n in set(o.Name for o in doc.Objects) - names]
     feats = [o for o in new if type(getattr(o, "Proxy", None)).__name__ == "ElasticaSurface"]
     check("one new object, an ElasticaSurface", len(new) == 1 and len(feats) == 1,
@@ -133,9 +170,56 @@ def run_command(surface_job):
     check("screenshot saved", os.path.getsize(shot) > 10000, shot)
     Gui.Selection.clearSelection()
 
-    doc.undo()
+    edit(doc, feat, surface_job)
+    refused(doc, roof)
+    for _ in range(2):  # the edit, then the creation
+        doc.undo()
     settle()
     check("undo removes it", set(o.Name for o in doc.Objects) == names)
+
+
+def edit(doc, feat, surface_job):
+    """Double-click -> the panel with the feature's inputs; 4 sections; OK updates it."""
+    undo = doc.UndoCount
+    Gui.ActiveDocument.setEdit(feat.Name, 0)
+    settle()
+    form, buttons = panel("ElasticaSurfacePanel")
+    check("edit panel open with the feature's inputs",
+          form is not None and form.sectionsBox.value() == SECTIONS)
+    if form is None:
+        return
+    form.sectionsBox.setValue(4)
+    press(buttons, "Ok")
+    check("edit fitted", wait_until(lambda: not surface_job.RUNNING, 300, step=0.05))
+    settle()
+    edges = [c for c in feat.Shape.childShapes() if c.ShapeType == "Edge"]
+    check("edit applied: 4 sections, one undo step", feat.Sections == 4
+          and feat.SectionCount == 4 and len(edges) == 4 * feat.Pieces
+          and doc.UndoCount == undo + 1 and "Touched" not in feat.State,
+          (feat.SectionCount, len(edges), doc.UndoCount - undo, feat.State))
+    check("edit panel closed", panel("ElasticaSurfacePanel")[0] is None)
+
+
+def refused(doc, roof):
+    """A zero normal: the panel says why and stays open; Cancel leaves the document alone."""
+    names = set(o.Name for o in doc.Objects)
+    undo = doc.UndoCount
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(roof, "Face1")
+    settle()
+    Gui.runCommand("Elastica_RationalizeSurface")
+    settle()
+    form, buttons = panel("ElasticaSurfacePanel")
+    if not check("panel open again", form is not None):
+        return
+    for box in (form.normalXBox, form.normalYBox, form.normalZBox):
+        box.setValue(0.0)
+    press(buttons, "Ok")
+    check("zero normal refused in the panel", panel("ElasticaSurfacePanel")[0] is not None
+          and "zero vector" in form.statusLabel.text(), form.statusLabel.text())
+    press(buttons, "Cancel")
+    check("cancel closes it, nothing changed", panel("ElasticaSurfacePanel")[0] is None
+          and set(o.Name for o in doc.Objects) == names and doc.UndoCount == undo)
 
 
 guikit.run(main, "result_surface.json")
