@@ -307,6 +307,20 @@ class TestSurfaceFeature(DocTestCase):
         self.assertIsNone(self.doc.getObject(name))
         self.assertEqual(set(o.Name for o in self.doc.Objects), names)
 
+    def test_placed_source(self):
+        """The source's Placement moves its face: the planes and pieces follow it."""
+        src = roof(self.doc, **GENTLE)
+        src.Placement = App.Placement(V(0, 100, 10), App.Rotation())
+        self.doc.recompute()
+        obj = self.make(src)
+        offsets = 100 + expected_offsets(3)
+        groups = by_plane(parts(obj)[0], offsets)
+        self.assertEqual(sorted(groups), [0, 1, 2])
+        face = src.Shape.Faces[0]
+        for j, d in enumerate(offsets):
+            wire = face.slice(V(*NORMAL), float(d))[0]
+            self.assertLessEqual(two_way_distance(wire, Part.Compound(groups[j])), TOL)
+
     def test_bare_face(self):
         obj = api.rationalize_face(wave_face(**GENTLE), NORMAL, 3, TOL, samples=30,
                                    doc=self.doc)
