@@ -17,7 +17,7 @@ import FreeCADGui as Gui
 from PySide import QtGui
 
 from ..app import surface_feature, surface_fit
-from . import resources, surface_job
+from . import quantity, resources, surface_job
 
 
 class SurfaceTaskPanel:
@@ -25,6 +25,7 @@ class SurfaceTaskPanel:
         self.obj, self.sub, self.feature = obj, sub, feature
         self.run = None
         self.form = resources.load_ui("surface_panel")
+        quantity.unit_fields(self.form, {"spacingBox": "mm", "toleranceBox": "mm"})
         self.form.setWindowIcon(QtGui.QIcon(resources.icon("RationalizeSurface")))
         self.form.faceLabel.setText("Face <b>%s.%s</b>" % (html.escape(obj.Label), html.escape(sub)))
         if feature is not None:
