@@ -108,6 +108,18 @@ def inputs_key(sections, opts):
     return (sections.key(), opts["tolerance"], opts["continuity"])
 
 
+def _earlier(cache, key):
+    """The cached result to refit from when only the sections moved (the same options and
+    section count: a small edit of the face), else None (a cold fit)."""
+    if cache is None:
+        return None
+    (old, *old_opts), (new, *new_opts) = cache[0], key
+    # key: ((normal, offsets, points per section), tolerance, continuity)
+    if old_opts != new_opts or old[0] != new[0] or len(old[2]) != len(new[2]):
+        return None
+    return cache[1]
+
+
 class ElasticaSurface:
     """Proxy: cuts and fits the linked face on every recompute (module doc)."""
 
@@ -134,8 +146,10 @@ class ElasticaSurface:
             sections = surface_fit.cut(face, obj.Normal, opts)
             key = inputs_key(sections, opts)
             cache = getattr(self, "cache", None)
-            result = cache[1] if cache is not None and cache[0] == key else \
-                surface_fit.run_engine(sections, opts)
+            if cache is not None and cache[0] == key:
+                result = cache[1]
+            else:
+                result = surface_fit.run_engine(sections, opts, start=_earlier(cache, key))
             fit = surface_fit.SurfaceFit(face, sections, result, opts)
             values = fit.values()
         except ValueError as exc:  # FitInputError and the engine's ElasticaError

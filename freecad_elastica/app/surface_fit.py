@@ -77,11 +77,12 @@ def engine_request(sections, opts):
             "kwargs": {"continuity": opts["continuity"]}}
 
 
-def run_engine(sections, opts):
-    """``rationalize_sections`` of the 2-D sections, in this process."""
+def run_engine(sections, opts, start=None):
+    """``rationalize_sections`` of the 2-D sections, in this process; ``start``: the
+    family's earlier result (same options and section count) to refit from."""
     from ..engine import rationalize_sections
     request = engine_request(sections, opts)
-    return rationalize_sections(*request["args"], **request["kwargs"])
+    return rationalize_sections(*request["args"], start=start, **request["kwargs"])
 
 
 def _piece_function(elastica):

@@ -142,8 +142,10 @@ def test_bad_arguments_are_refused():
         rationalize_sections(secs, float("nan"))
     with pytest.raises(ElasticaError, match="continuity"):
         rationalize_sections(secs, 0.1, continuity="G3")
-    with pytest.raises(ElasticaError, match="unknown option 'start'"):
-        rationalize_sections(secs, 0.1, start=None)
+    with pytest.raises(ElasticaError, match="unknown option 'corners'"):
+        rationalize_sections(secs, 0.1, corners=None)
+    with pytest.raises(ElasticaError, match="start must be an earlier"):
+        rationalize_sections(secs, 0.1, start=42)
     with pytest.raises(ElasticaError, match="executor"):
         rationalize_sections(secs, 0.1, executor=object())
 
@@ -180,3 +182,15 @@ def test_a_join_that_jumps_is_found():
     family = [chain(40.0), chain(41.0), chain(42.0), chain(60.0), chain(61.0)]
     assert blades.join_moves(family) == pytest.approx([1.0, 1.0, 18.0, 1.0])
     assert blades.join_jumps(family) == [2]       # 18 mm > a quarter of the 39 mm piece
+
+
+def test_a_refit_after_a_small_change_starts_from_the_earlier_chains():
+    secs = wave_family(4, 5.5, 6.5)
+    first = rationalize_sections(secs, 0.1)
+    moved = [np.column_stack([p[:, 0], 1.004 * p[:, 1]]) for p in secs]   # 0.4 % taller
+    again = rationalize_sections(moved, 0.1, start=first)
+    assert again.converged, again.message
+    assert again.pieces == first.pieces and again.warm == [True] * 4   # no cold fit
+    assert again.max_distance <= 0.1 and again.join_jumps == []
+    cold = rationalize_sections(moved, 0.1)
+    assert again.pieces == cold.pieces

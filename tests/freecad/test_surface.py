@@ -257,6 +257,16 @@ class TestSurfaceFeature(DocTestCase):
         self.doc.recompute()
         self.assertTrue(obj.Status.startswith("ok"), obj.Status)
 
+    def test_a_small_face_edit_refits_from_the_stored_chains(self):
+        src = roof(self.doc, **GENTLE)
+        obj = self.make(src)
+        src.Shape = wave_face(**dict(GENTLE, a0=GENTLE["a0"] * 1.01, a1=GENTLE["a1"] * 1.01))
+        self.doc.recompute()
+        self.assertTrue(obj.Status.startswith("ok"), obj.Status)
+        result = obj.Proxy.fit.result
+        self.assertEqual(result.warm, [True] * len(result.sections))   # no cold fit
+        self.assertLessEqual(result.max_distance, TOL)
+
     def test_spacing_and_reopen(self):
         src = roof(self.doc, **GENTLE)
         obj = self.make(src, spacing=20.0)  # 57.6 mm: planes at y = 10, 30, 50

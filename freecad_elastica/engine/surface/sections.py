@@ -8,7 +8,9 @@ size depends on their count only (``blocks``), so that the answer does not
 depend on the executor.  Each block is one task: its first section is
 fitted cold (``fit_piecewise``), every next one warm from its neighbour's
 chain (``start=``: the neighbour's joins and pieces refitted in one joint
-fit), the sweep a blade makes; where that chain misses the tolerance, the
+fit), the sweep a blade makes (a refit after the surface changed a little,
+``rationalize_sections(..., start=earlier)``, starts every section from its
+own earlier chain instead); where that chain misses the tolerance, the
 same chain with its worst piece cut in two is tried (the joins still carried
 along, one piece more), and only then the full search.  Then, in rounds: a
 block holding a section with fewer pieces than the most, m, is swept again
@@ -144,12 +146,15 @@ def _usable(res):
     return res is not None and not isinstance(res, ElasticaError) and res.converged
 
 
-def _sweep(items, tolerance, continuity, options, start=None):
+def _sweep(items, tolerance, continuity, options, start=None, own=None):
     """Worker task: fit the sections ``items`` = [(index, points)] in turn, each warm from
-    the one before (the first from ``start``, cold when None); [(index, result, seconds,
-    warm)]."""
+    the one before (the first from ``start``, cold when None), or, with ``own``, each from
+    its own earlier chain (a refit after the surface changed a little); [(index, result,
+    seconds, warm)]."""
     out = []
-    for i, points in items:
+    for k, (i, points) in enumerate(items):
+        if own is not None:
+            start = own[k]
         res, sec, warm = _fit(points, tolerance, continuity, options, start)
         out.append((i, res, sec, warm))
         # an error or a chain that misses the tolerance does not start the next one
@@ -236,8 +241,19 @@ def _orders_from(anchor, block):
     return [walk for walk in (left, right) if walk]
 
 
+def _earlier(start, n):
+    """The per-section chains of ``start`` (an earlier SectionsResult for as many sections)."""
+    chains = getattr(start, "sections", None)
+    if not isinstance(chains, list) or len(chains) != n \
+            or not all(hasattr(c, "segments") and hasattr(c, "elastica") for c in chains):
+        raise ElasticaError("start must be an earlier rationalize_sections result for the same "
+                            "number of sections (%d); got %r" % (n, type(start).__name__))
+    return chains
+
+
 @public("rationalize_sections")
-def rationalize_sections(sections, tolerance, *, continuity="G1", executor=None, **options):
+def rationalize_sections(sections, tolerance, *, continuity="G1", executor=None, start=None,
+                         **options):
     """Fit every section of a surface as a chain with one segmentation for all (module doc).
 
     ``sections``: ordered (n_i, 2) point arrays, each in its own plane's 2-D
@@ -246,23 +262,29 @@ def rationalize_sections(sections, tolerance, *, continuity="G1", executor=None,
     (input units).  ``continuity``: "G0", "G1" or "G2".  ``executor``: None
     fits in this process, or any ``concurrent.futures.Executor`` (a process
     pool, a Dask cluster's executor); the answer is the same either way.
-    ``options``: passed to every section's ``fit_piecewise`` (``OPTIONS``).
-    Returns a :class:`SectionsResult`.
+    ``start``: an earlier result for these sections before a small change of the surface:
+    every section starts from its own earlier chain (no cold fit where that still serves),
+    then the family is made consistent as usual.  ``options``: passed to every section's
+    ``fit_piecewise`` (``OPTIONS``).  Returns a :class:`SectionsResult`.
     """
     arrays, tol = _check(sections, tolerance, continuity, executor, options)
+    own = None if start is None else _earlier(start, len(arrays))
     options = dict(options)
     options.setdefault("compare_bisection", False)
     n = len(arrays)
     results, seconds, warm = [None] * n, [0.0] * n, [False] * n
 
-    def run(jobs):
-        """Run (order, start) sweeps, in this process or on the executor."""
-        tasks = [([(i, arrays[i]) for i in order], start) for order, start in jobs]
+    def run(jobs, mine=False):
+        """Run (order, start) sweeps, in this process or on the executor (``mine``: each
+        section from its own chain of ``start``)."""
+        tasks = [([(i, arrays[i]) for i in order], first, [own[i] for i in order] if mine else None)
+                 for order, first in jobs]
         if executor is None:
-            done = [_sweep(items, tol, continuity, options, start) for items, start in tasks]
+            done = [_sweep(items, tol, continuity, options, first, chains)
+                    for items, first, chains in tasks]
         else:
-            futures = [executor.submit(_sweep, items, tol, continuity, options, start)
-                       for items, start in tasks]
+            futures = [executor.submit(_sweep, items, tol, continuity, options, first, chains)
+                       for items, first, chains in tasks]
             try:
                 done = [f.result() for f in futures]
             except BaseException:
@@ -273,7 +295,7 @@ def rationalize_sections(sections, tolerance, *, continuity="G1", executor=None,
             for i, res, sec, w in part:
                 results[i], seconds[i], warm[i] = res, sec, w
 
-    run([(block, None) for block in blocks(n)])
+    run([(block, None) for block in blocks(n)], mine=own is not None)
     for bad in (i for i, r in enumerate(results) if isinstance(r, ElasticaError)):
         raise ElasticaError("sections[%d]: %s" % (bad, results[bad]))
     for _ in range(ROUNDS):
