@@ -378,6 +378,8 @@ def amplitude(u, k):
 
 def quarter_period(k):
     """K(k): K(k) for k < 1, inf at k = 1, the paper's K(1/k)/(2k) for k > 1."""
+    if isinstance(k, float) and math.isfinite(k) and k >= 0.0:
+        return _quarter_period_scalar(k)
     k = _check_modulus(k)
     above = k > 1.0
     safe = np.where(k < 1.0, k, np.where(above, 1.0 / np.maximum(k, 1.0), 0.0))
@@ -387,6 +389,17 @@ def quarter_period(k):
     big_k = complete(safe, kp)[0]
     out = np.where(k < 1.0, big_k, np.where(above, big_k / (2.0 * np.maximum(k, 1.0)), np.inf))
     return out[()] if out.ndim == 0 else out
+
+
+def _quarter_period_scalar(k):
+    """:func:`quarter_period` of one float: the same formulas in ``math`` and the cached
+    scalar AGM (the array path's numpy calls cost a fit's result ~1 ms)."""
+    if k == 1.0:
+        return math.inf
+    if k > 1.0:
+        kp = math.sqrt((k - 1.0) * (k + 1.0)) / k
+        return complete(1.0 / k, kp)[0] / (2.0 * k)
+    return complete(k, math.sqrt(max((1.0 - k) * (1.0 + k), 0.0)))[0]
 
 
 def complete_e(k):
