@@ -55,6 +55,23 @@ def _replace(form, box, widget):
     return True
 
 
+#: tries at making one field: FreeCAD 0.20's UiLoader can hand back a stale wrapper (a widget
+#: deleted earlier at the same address, see ``resources``); a new one lands elsewhere
+TRIES = 4
+
+
+def _new_field(loader, parent):
+    """A Gui::QuantitySpinBox child of ``parent`` (so that the form deletes it), or None."""
+    for _ in range(TRIES):
+        widget = loader.createWidget("Gui::QuantitySpinBox", parent)
+        try:
+            widget.objectName()          # a stale wrapper raises "already deleted" here
+        except RuntimeError:
+            continue
+        return widget
+    return None
+
+
 def unit_fields(form, units):
     """Replace the QDoubleSpinBox es named in ``units`` ({name: "mm" or "deg"}) of ``form``."""
     try:
@@ -65,7 +82,7 @@ def unit_fields(form, units):
         box = form.findChild(QtGui.QDoubleSpinBox, name)
         if box is None:
             continue
-        widget = loader.createWidget("Gui::QuantitySpinBox") if loader is not None else None
+        widget = _new_field(loader, box.parentWidget()) if loader is not None else None
         if widget is None:
             box.setSuffix(" mm" if unit == "mm" else "°")
             continue
