@@ -60,10 +60,11 @@ def _replace(form, box, widget):
 TRIES = 4
 
 
-def _new_field(loader, parent):
-    """A Gui::QuantitySpinBox child of ``parent`` (so that the form deletes it), or None."""
+def _new_field(loader):
+    """A new Gui::QuantitySpinBox (no parent until it takes the box's place: one handed back
+    stale is a hidden top-level widget, never shown), or None."""
     for _ in range(TRIES):
-        widget = loader.createWidget("Gui::QuantitySpinBox", parent)
+        widget = loader.createWidget("Gui::QuantitySpinBox")
         try:
             widget.objectName()          # a stale wrapper raises "already deleted" here
         except RuntimeError:
@@ -82,7 +83,7 @@ def unit_fields(form, units):
         box = form.findChild(QtGui.QDoubleSpinBox, name)
         if box is None:
             continue
-        widget = _new_field(loader, box.parentWidget()) if loader is not None else None
+        widget = _new_field(loader) if loader is not None else None
         if widget is None:
             box.setSuffix(" mm" if unit == "mm" else "°")
             continue
