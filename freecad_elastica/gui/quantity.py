@@ -60,6 +60,25 @@ def _replace(form, box, widget):
 TRIES = 4
 
 
+def _shiboken():
+    for name in ("shiboken2", "shiboken6"):
+        try:
+            return __import__(name)
+        except ImportError:
+            continue
+    return None
+
+
+def _forget_when_destroyed(widget):
+    """Drop the field's Python wrapper from Shiboken's map when Qt deletes the widget (with
+    its form).  FreeCAD's UiLoader does not: the wrapper would stay registered, and a widget
+    later made at the same address would come back to Python as this dead QuantitySpinBox
+    (the stale-wrapper trouble ``resources`` describes for loadUi)."""
+    shiboken = _shiboken()
+    if shiboken is not None:
+        widget.destroyed.connect(lambda *args, w=widget: shiboken.invalidate(w))
+
+
 def _new_field(loader):
     """A new Gui::QuantitySpinBox (no parent until it takes the box's place: one handed back
     stale is a hidden top-level widget, never shown), or None."""
@@ -69,6 +88,7 @@ def _new_field(loader):
             widget.objectName()          # a stale wrapper raises "already deleted" here
         except RuntimeError:
             continue
+        _forget_when_destroyed(widget)
         return widget
     return None
 

@@ -5,10 +5,11 @@ the same blade at another position, so every section must have the same
 number of pieces and the joins must move continuously from one section to
 the next.  Algorithm: the sections are cut into contiguous blocks whose
 size depends on their count only (``blocks``), so that the answer does not
-depend on the executor.  Each block is one task: its first section is
-fitted cold (``fit_piecewise``), every next one warm from its neighbour's
-chain (``start=``: the neighbour's joins and pieces refitted in one joint
-fit), the sweep a blade makes (a refit after the surface changed a little,
+depend on the executor.  The blocks' first sections are fitted first, in one
+sweep (the first cold, ``fit_piecewise``, each next warm from the one
+before), then each block is one task: every section warm from its
+neighbour's chain (``start=``: the neighbour's joins and pieces refitted in
+one joint fit), the sweep a blade makes (a refit after the surface changed a little,
 ``rationalize_sections(..., start=earlier)``, starts every section from its
 own earlier chain instead); where that chain misses the tolerance, the
 same chain with its worst piece cut in two is tried (the joins still carried
@@ -295,7 +296,14 @@ def rationalize_sections(sections, tolerance, *, continuity="G1", executor=None,
             for i, res, sec, w in part:
                 results[i], seconds[i], warm[i] = res, sec, w
 
-    run([(block, None) for block in blocks(n)], mine=own is not None)
+    parts = blocks(n)
+    if own is None and len(parts) > 1:
+        # the blocks' first sections first, one sweep through them (a block's start warm from
+        # the previous block's), so that the blocks start consistent; then the blocks at once
+        run([([b[0] for b in parts], None)])
+        run([(b[1:], results[b[0]]) for b in parts if len(b) > 1])
+    else:
+        run([(block, None) for block in parts], mine=own is not None)
     for bad in (i for i, r in enumerate(results) if isinstance(r, ElasticaError)):
         raise ElasticaError("sections[%d]: %s" % (bad, results[bad]))
     for _ in range(ROUNDS):

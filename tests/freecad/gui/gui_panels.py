@@ -43,7 +43,7 @@ class _Shown:
 def wrapper_types(cycles=40):
     """Open and close each form in the task dialog many times, keeping the forms
     alive as panels do; every load must give each named widget its declared class."""
-    from freecad_elastica.gui import resources
+    from freecad_elastica.gui import quantity, resources
     kept, wrong = [], []
     for i in range(cycles):
         for name in FORMS:
@@ -52,6 +52,10 @@ def wrapper_types(cycles=40):
                 got = type(getattr(form, child, None)).__name__
                 if got != cls:
                     wrong.append((i, name, child, got))
+            # unit fields as the panels make them (FreeCAD's UiLoader): deleted with a form
+            # closed before, they must not come back as the widgets of a later one
+            quantity.unit_fields(form, {c: "mm" for c, k in declared(name).items()
+                                        if k == "QDoubleSpinBox"})
             Gui.Control.showDialog(_Shown(form))
             settle(2)
             Gui.Control.closeDialog()
