@@ -93,8 +93,9 @@ def stop_ends_it(doc, sk, ticks):
     start = time.monotonic()
     form.findChild(QtGui.QPushButton, "fitButton").click()
     clicked = time.monotonic() - start
-    # a fit in the GUI thread would hold the click for the whole fit (a minute)
-    check("worker: Fit returns at once (<= 0.3 s)", clicked <= 0.3, "%.3f s" % clicked)
+    # a fit in the GUI thread would hold the click for the whole fit (a minute); sampling the
+    # source and starting the process took 0.37 s once under load 6, so a second is the bound
+    check("worker: Fit returns at once (<= 1 s)", clicked <= 1.0, "%.3f s" % clicked)
     settle(2)  # the panel's first repaint (under Xvfb's software GL alone up to 0.2 s)
     painted = time.monotonic()
     bar = form.findChild(QtGui.QProgressBar, "progressBar")
