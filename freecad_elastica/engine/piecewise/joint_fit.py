@@ -2,8 +2,11 @@
 
 All pieces' seven parameters (k, s0, ℓ, S, φ, x0, y0) are optimized
 together: a constrained Gauss–Newton (``solver.gauss_newton``) in the
-midpoint chart of ``chart``, then, when blade limits are set, NLopt SLSQP
-with them as inequalities.  The objective is the sum over pieces of the §4 objective
+midpoint chart of ``chart``; when blade limits are set and that point
+breaks one, the pieces' lengths that exceed ``max_length`` are held at it
+as equalities (an active set, Gauss–Newton again), and only where that
+fails or a curvature limit is broken NLopt SLSQP with the limits as
+inequalities (``_meet_limits``).  The objective is the sum over pieces of the §4 objective
 
     F_i = ½ Σ_j w_j |γ_i(τ_j) − x_j|²
 
@@ -41,6 +44,13 @@ EXTEND = 0.25
 PER_PIECE = 120
 #: foot-point steps per residual evaluation
 FOOT_STEPS = 6
+#: blade-limit rows c ≤ FEAS_TOL count as met (SLSQP's own feasibility tolerance)
+FEAS_TOL = 1e-10
+#: join residual a Gauss–Newton point with held lengths may leave to the final polish
+#: (Newton steps onto the joins, ``_polish``; the unlimited fit leaves ~1e-8)
+HELD_JOINS = 1e-6
+#: Gauss–Newton runs with a growing set of held lengths before SLSQP takes over
+ACTIVE_ROUNDS = 3
 
 
 @dataclasses.dataclass
@@ -164,6 +174,10 @@ class _Chain:
         values, jac = [], []
         for i, piece in enumerate(parts):
             v, g = inequalities(piece, self.masks[i], self.limits, self.signs[i])
+            if self.limits.max_length is not None and i == 0:
+                self.length_rows = []
+            if self.limits.max_length is not None:
+                self.length_rows.append(len(values) + len(v) - 1)  # its last row
             for row_v, row_g in zip(v, g):
                 full = np.zeros(7 * self.m)
                 full[7 * i:7 * i + 7] = row_g
@@ -223,6 +237,7 @@ def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
     n_eq, n_ineq = chain.n_eq(), chain.n_ineq()
     lower = chain.bounds()
     evaluations, message, converged, f_prev = 0, "start chain projected onto the joins", True, np.inf
+    held = None   # the blade-limit rows held as equalities in the last round (``_meet_limits``)
     fixed = owner is not None
     if fixed:
         owner = np.asarray(owner, dtype=int)
@@ -247,14 +262,11 @@ def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
             ev += ev_lm
         x = charted.x_of(y)[0]
         evaluations += ev
-        if limits.active:
-            # blade limits are inequalities: SLSQP from the Gauss-Newton point
-            fun = _as_objective(res)
-            out = minimize(fun, x, eq=chain.eq if n_eq else None, n_eq=n_eq,
-                           ineq=chain.ineq if n_ineq else None, n_ineq=n_ineq,
-                           lower=lower, max_eval=max_eval)
-            x, ok, message = out.x, out.converged, out.message
-            evaluations += out.evaluations
+        if n_ineq:
+            # blade limits are inequalities: met already, or held as equalities, or SLSQP
+            x, ok, message, ev, held = _meet_limits(chain, res, x, ok, message, n_eq, lower,
+                                                    max_iter, xtol, max_eval)
+            evaluations += ev
         converged = ok
         f = 0.5 * float(np.sum(res(x)[0] ** 2))
         if fixed:
@@ -269,7 +281,10 @@ def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
             f_prev = f
             break
         f_prev = f
-    x = _polish(chain, x) if n_eq else x
+    if held is not None:
+        x = _polish(held, x)   # the lengths held at max_length stay there
+    elif n_eq:
+        x = _polish(chain, x)
     viol = 0.0
     if n_eq:
         viol = float(np.max(np.abs(chain.eq(x)[0])))
@@ -278,6 +293,72 @@ def joint_fit(templates, pts, *, closed, continuity, ends, limits, scale,
     return JointOutcome(pieces=chain.build(x), objective=float(f_prev if np.isfinite(f_prev) else 0.0),
                         converged=bool(converged), message=message, evaluations=evaluations,
                         violation=viol)
+
+
+class _Held:
+    """The chain with some of its inequality rows held as equalities (for ``ChartedProblem``)."""
+
+    def __init__(self, chain, rows):
+        self.chain, self.rows = chain, np.asarray(rows, dtype=int)
+        self.templates, self.masks, self.m = chain.templates, chain.masks, chain.m
+        self.bounds = chain.bounds
+
+    def eq(self, x):
+        c, C = self.chain.eq(x)
+        v, G = self.chain.ineq(x)
+        return np.concatenate([c, v[self.rows]]), np.vstack([C, G[self.rows]])
+
+
+def _meet_limits(chain, res, x, ok, message, n_eq, lower, max_iter, xtol, max_eval):
+    """The Gauss–Newton point ``x`` made to meet the blade limits.
+
+    Returns (x, ok, message, evaluations, held): ``held`` the chain with the
+    rows held as equalities, for the final polish, or None.  Where ``x``
+    meets the limits already it is a KKT point of the whole problem (the
+    inequalities inactive) and is kept.  Where only pieces' lengths exceed
+    ``max_length`` (one row per piece), those rows are held as equalities
+    (length = max_length: the active set, with those held in the round
+    before; more rows join it when Gauss–Newton, going on from ``x``, makes
+    more pieces too long, up to ``ACTIVE_ROUNDS`` runs); kept when every
+    limit is then met and the joins are as closed as
+    Gauss–Newton leaves them (``HELD_JOINS``; the polish closes them with the
+    lengths held).  Otherwise (curvature rows broken, or the active set
+    failed) SLSQP with the inequalities runs from ``x``, as it did on every
+    chain with limits before: it runs to its evaluation limit on chains of
+    several pieces (300 evaluations, ~12,000 model evaluations, in each of 4
+    rounds on the closed curve with ``max_length``).
+    """
+    v = chain.ineq(x)[0]
+    if float(np.max(v)) <= FEAS_TOL:
+        return x, ok, message, 0, None
+    evaluations = 0
+    rows = getattr(chain, "length_rows", [])
+    broken = np.flatnonzero(v > FEAS_TOL)
+    active = set(broken.tolist()) | set(getattr(chain, "held_rows", ()))
+    for _ in range(ACTIVE_ROUNDS if active <= set(rows) else 0):
+        held = _Held(chain, sorted(active))
+        charted = ChartedProblem(held, res)
+        try:
+            y, ev, ok_h, msg = gauss_newton(charted.residuals, charted.y0(x), eq=charted.eq,
+                                            lower=lower, max_iter=max_iter, xtol=xtol)
+            evaluations += ev
+            xh = charted.x_of(y)[0]
+            joins = float(np.max(np.abs(held.eq(xh)[0])))
+            v = chain.ineq(xh)[0]
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+            break
+        if joins > HELD_JOINS:
+            break
+        broken = set(np.flatnonzero(v > FEAS_TOL).tolist())
+        if not broken:
+            chain.held_rows = sorted(active)  # the next round starts from this active set
+            return xh, ok_h, "lengths held at max_length: " + msg, evaluations, held
+        if not broken <= set(rows):
+            break
+        active |= broken   # more pieces came out too long: hold them too
+    out = minimize(_as_objective(res), x, eq=chain.eq if n_eq else None, n_eq=n_eq,
+                   ineq=chain.ineq, n_ineq=len(v), lower=lower, max_eval=max_eval)
+    return out.x, out.converged, out.message, evaluations + out.evaluations, None
 
 
 def _project(parts, pts, owner):
