@@ -44,6 +44,7 @@ import numpy as np
 
 from .. import work_meter
 from ..errors import ElasticaError
+from .geometry import least_length
 from .scatter import piece_estimate
 from .segmentation import MIN_SPAN
 
@@ -157,3 +158,21 @@ def check_max_length(pts, tol, closed, max_length, *, scale=1.0, index=None):
         "consecutive samples of the working sample, so at input sample %d a piece is at least "
         "%.6g long; max_length must be at least that on this input"
         % (max_length * scale, MIN_SPAN + 1, where, need))
+
+
+def least_pieces(pts, tol, closed, max_length, *, held_ends=None):
+    """The fewest pieces of ``max_length`` any chain within ``tol`` of every sample needs.
+
+    The chain is at least ``geometry.least_length`` long (the samples' convex
+    hull against the chain's, with the held end points' distance
+    ``held_ends`` when both are held), so pieces of at most ``max_length``
+    (with ``blade.check``'s 1e-9) number at least that over ``max_length``.
+    1 without a ``max_length``.  Units: the driver's.
+    """
+    if max_length is None:
+        return 1
+    gap = None
+    if held_ends is not None:
+        gap = float(np.hypot(*(np.asarray(held_ends[1]) - np.asarray(held_ends[0]))))
+    need = least_length(pts, tol, closed=closed, gap=gap) / (max_length * (1.0 + 1e-9)) - 1e-9
+    return max(1, int(np.ceil(need)))

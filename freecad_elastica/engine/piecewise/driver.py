@@ -42,8 +42,14 @@ Pipeline:
    the margin ladder (``MARGINS``): single pieces judged within a *margin*
    of the tolerance, room the joins need (G2's curvature match above all).
    Each is capped at the pieces of the best chain so far; the
-   ladder goes down to the next margin only while a chain needed splits
-   for the tolerance (the span fits are carried over).  Splitting in the
+   ladder goes down to the next margin only while a chain missed the
+   tolerance (the span fits are carried over).  A chain that misses is
+   not split at once: its split loop is deferred until the ladder ends and
+   then run (in ladder order) only if it starts with fewer pieces than the
+   best chain within the tolerance — splitting only adds pieces, so it
+   could not beat that one (the G2 stadium: the merged bisection's 9
+   pieces miss, the greedy 8 fit at once, and the 6 splits of the 9 that
+   took 60 % of the search are not made).  Splitting in the
    middle keeps the breakpoints the larger margin chose, and for G2 those
    decide the local minimum of the joint fit: on the Fig. 10-like curve at
    2 mm the first margin ends at 7 pieces after splits, the next searches
@@ -374,6 +380,7 @@ def _segmentations(task, fitter, s_work, last, progress, max_segments, compare_b
             yield current, segmentation.greedy(current, 0, last, max_segments=max_segments,
                                                min_pieces=2 if closed else 1)
 
+    deferred = []   # (judge, its first chain) of rungs that missed: split after the ladder
     for rung, (judge, cands) in enumerate(segmentations()):
         best = progress.best
         cands = segmentation.merge(judge, cands, closed=closed)
@@ -391,8 +398,23 @@ def _segmentations(task, fitter, s_work, last, progress, max_segments, compare_b
             if best is None:
                 continue  # the bisection's pieces exceed max_segments: not a start
             break
-        found = refine.split_loop(task, judge, cands, cap)
+        found = refine.split_loop(task, judge, cands, cap, defer=True)
         if best is None or found.better_than(best):
             progress.best = found
+        if found.deferred:
+            deferred.append((judge, found))
+            continue
         if rung and found.converged and not found.tol_splits:
             break  # met without a split for the tolerance: a smaller margin gives no fewer
+    for judge, first in deferred:
+        # the rungs whose chain missed, split now (in ladder order): only while they
+        # start with fewer pieces than the best chain within the tolerance
+        best = progress.best
+        cap = max_segments
+        if best is not None and best.converged:
+            cap = min(cap, best.pieces)
+            if first.pieces >= cap:
+                continue  # splitting can only add pieces: it cannot beat the best
+        found = refine.split_loop(task, judge, first.cands, cap, first=first)
+        if found.better_than(progress.best):
+            progress.best = found

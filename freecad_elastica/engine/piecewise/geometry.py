@@ -153,3 +153,26 @@ def local_frame(pts, s, i, closed=False, half=4, side=0):
 def wrap_angle(a):
     """``a`` reduced to (-π, π]; used for tangent-angle differences."""
     return np.pi - np.mod(np.pi - a, 2.0 * np.pi)
+
+
+def least_length(pts, dist, *, closed, gap=None):
+    """A lower bound on the length of any curve that passes within ``dist`` of every point.
+
+    The points' convex hull lies in the curve's hull widened by ``dist``, whose
+    perimeter is the curve's hull's plus 2π·``dist``; a closed curve is at least
+    as long as its hull's perimeter, an open one with ends a, b that minus
+    |a − b| (closed by its chord it is).  ``gap`` bounds |a − b| (None: the
+    points' diameter plus 2·``dist``).  0 for a degenerate hull.
+    """
+    pts = np.asarray(pts, dtype=float)
+    try:
+        from scipy.spatial import ConvexHull
+        ring = pts[ConvexHull(pts).vertices]
+    except Exception:  # noqa: BLE001 - collinear or too few points: no bound
+        return 0.0
+    bound = float(np.sum(np.hypot(*(np.roll(ring, -1, axis=0) - ring).T))) - 2.0 * np.pi * dist
+    if not closed:
+        if gap is None:
+            gap = max(float(np.max(np.hypot(*(ring - p).T))) for p in ring) + 2.0 * dist
+        bound -= gap
+    return max(bound, 0.0)

@@ -4,9 +4,13 @@
 the joint fit and the fall-backs for its local minima), measures it
 against all input samples (two-sided) and, while it misses the
 tolerance, splits the worst piece in the middle (§5), then the pieces
-that miss a blade limit that splitting mends.  ``merge_pass`` then tries
+that miss a blade limit that splitting mends (or, deferred, returns the
+first chain that misses, for the driver to split later if it still can
+beat the best).  ``merge_pass`` then tries
 to remove joins from a chain within the tolerance: two neighbours become
-one span and the whole chain is fitted again; kept when it stays within.
+one span and the whole chain is fitted again; kept when it stays within,
+never below the pieces ``max_length`` needs (``bounds.least_pieces``: the
+samples' convex hull bounds the chain's length from below).
 Everything is in the driver's normalized units (curve length 1).
 """
 
@@ -16,7 +20,7 @@ import numpy as np
 
 from ..continuous import stability
 from ..errors import ElasticaError
-from . import blade, segmentation, sequential
+from . import blade, bounds, segmentation, sequential
 from .g2_homotopy import homotopy_g2
 from .geometry import assign_to_chain, polyline_distance
 from .joint_fit import Ends, joint_fit
@@ -77,6 +81,7 @@ class Found:
     stalled: bool
     tol: float
     tol_splits: int = 0
+    deferred: bool = False   # missed the tolerance, not split yet (``split_loop(defer=True)``)
 
     @property
     def pieces(self):
@@ -197,18 +202,28 @@ def _minimax(task, best, offer, missing, common):
         dist = assign_to_chain(trial.pieces, task.data_pts, task.closed)[2]
 
 
-def split_loop(task, fitter, cands, cap, *, split_all=False):
+def split_loop(task, fitter, cands, cap, *, split_all=False, defer=False, first=None):
     """Joint fit, measure, split the worst piece (§5) until within tolerance (or ``cap`` pieces).
 
     ``split_all``: §5's plain bisection, every piece outside the tolerance
     split in its middle in the same round (the blade limits still one by one).
+    ``defer``: when the first chain misses the tolerance, return it at once
+    (``Found.deferred``) instead of splitting; ``first``: such a deferred
+    ``Found`` of ``cands``, whose chain fit is then not repeated.
     """
     tol_n = task.tol
     search_count = len(cands)
     cands = list(cands)
     best, stalled, tol_splits = None, 0, 0
     while True:
-        outcome, dev, owner, dist = fit_chain(task, fitter, cands)
+        if first is not None:
+            outcome, dev, owner, dist = first.outcome, first.dev, first.owner, first.dist
+            first = None
+        else:
+            outcome, dev, owner, dist = fit_chain(task, fitter, cands)
+        if defer and best is None and not (np.max(dev) <= tol_n and outcome.violation < JOIN_TOL):
+            return Found(outcome, list(cands), owner, dist, dev, search_count, False, tol_n,
+                         0, True)
         # only splits for the tolerance can stall (those for the blade limits come
         # within it); a chain whose joins are open counts as worse than any continuous one
         score = float(np.max(dev)) if outcome.violation < 1e-8 else np.inf
@@ -269,7 +284,7 @@ def merge_pass(task, fitter, found):
     """
     if not found.converged:
         return found
-    fewest = 2 if task.closed else 1
+    fewest = max(2 if task.closed else 1, _least_pieces(task))
     changed = True
     while changed and found.pieces > fewest:
         changed = False
@@ -296,6 +311,16 @@ def merge_pass(task, fitter, found):
                 found, changed = trial, True
                 break
     return found
+
+
+def _least_pieces(task):
+    """The fewest pieces ``max_length`` allows a chain within the tolerance (``bounds``)."""
+    ends = task.ends
+    held = None
+    if ends.start_point is not None and ends.end_point is not None:
+        held = (ends.start_point, ends.end_point)
+    return bounds.least_pieces(task.data_pts, task.tol, task.closed, task.limits.max_length,
+                               held_ends=held)
 
 
 def _next_split(pieces, cands, dev, tol_n, limits_n, fitter):

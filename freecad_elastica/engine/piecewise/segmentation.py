@@ -19,6 +19,10 @@ constraints (for G2 a curvature match that the single fits ignore).
 * ``merge`` then joins neighbours whenever one elastica serves both
   (heredity fails at times, and for a closed curve the pieces at the seam).
 
+With ``max_length`` a span is rejected unfitted when its samples show it
+too long for any piece that passes (``SpanFitter.too_long``: their convex
+hull, ``geometry.least_length``); §5's bisection then splits it at once.
+
 Spans are index pairs on the working sample; for a closed curve indices run
 modulo the number of distinct points, so a span may wrap over the seam.
 A span too short to split further that still fails is kept and flagged:
@@ -31,7 +35,7 @@ from typing import Any, Dict
 import numpy as np
 
 from . import blade
-from .geometry import foot_points, polyline_distance
+from .geometry import foot_points, least_length, polyline_distance
 from .joint_fit import Ends, joint_fit
 from ..continuous.fit import warm_curve
 from ..continuous.initializer import initial_guess
@@ -294,6 +298,15 @@ class SpanFitter:
         except Exception:  # noqa: BLE001 - any failure of the helper fit means "no candidate"
             return Candidate(i, j, None, np.inf, {}, False)
 
+    def too_long(self, i, j):
+        """Whether every piece through span [i, j]'s ends within the tolerance is too long."""
+        if self.limits.max_length is None:
+            return False
+        pts = self.span_points(i, j)
+        least = least_length(pts, max(self.margin, 1.0) * self.tolerance, closed=False,
+                             gap=float(np.hypot(*(pts[-1] - pts[0]))))
+        return least > self.limits.max_length * (1.0 + 2e-9)
+
     def confirm(self, i, j):
         """The verdict on [i, j], a rejection checked once by the full fitter.
 
@@ -302,8 +315,10 @@ class SpanFitter:
         a rejection decides the segmentation — the end of a greedy piece, a
         merge — it is confirmed by a cold fit before it is believed.
         """
-        c = self(i, j)
         key = self._key(i, j)
+        if key not in self.cache and self.too_long(i, j):
+            return Candidate(i, j, None, np.inf, {"max_length": False}, False)
+        c = self(i, j)
         if c.ok or key in self.confirmed or not self.search.confirm:
             return c
         cold = self._cold(i, j, self.span_points(i, j), self._ends(i, j)[1])
@@ -379,8 +394,13 @@ def bisect(fitter, s, first, last, *, max_segments):
             and all(c.blade.values())
 
     def rec(i, j):
-        c = fitter(i, j)
         full = len(out) >= max_segments
+        if not full and j - i >= 2 * MIN_SPAN and fitter.too_long(i, j):
+            k = _split_index(s, i, j, fitter.n, fitter.closed, L)
+            rec(i, k)   # no fit needed: too long for max_length whatever it is
+            rec(k, j)
+            return
+        c = fitter(i, j)
         if not plain(c) and not full:
             c = fitter.confirm(i, j)
         if plain(c) or j - i < 2 * MIN_SPAN or full:
@@ -411,15 +431,15 @@ def _longest(fitter, i, a, best, bad, step):
             if fitter.search.probe_last:
                 break  # the earlier gallop bisected from here
             b = bad - 1
-        c = fitter(i, b)
-        if not c.ok:
+        c = None if fitter.too_long(i, b) else fitter(i, b)
+        if c is None or not c.ok:
             bad = b
             break
         a, best, step = b, c, 2 * step
     while bad - a > 1:
         mid = (a + bad) // 2
-        c = fitter(i, mid)
-        if c.ok:
+        c = None if fitter.too_long(i, mid) else fitter(i, mid)
+        if c is not None and c.ok:
             a, best = mid, c
         else:
             bad = mid
