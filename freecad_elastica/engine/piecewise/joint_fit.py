@@ -51,6 +51,8 @@ FEAS_TOL = 1e-10
 HELD_JOINS = 1e-6
 #: Gauss–Newton runs with a growing set of held lengths before SLSQP takes over
 ACTIVE_ROUNDS = 3
+#: SLSQP stops after this many evaluations without progress (``solver.minimize``)
+SLSQP_STALL = 60
 
 
 @dataclasses.dataclass
@@ -326,7 +328,8 @@ def _meet_limits(chain, res, x, ok, message, n_eq, lower, max_iter, xtol, max_ev
     failed) SLSQP with the inequalities runs from ``x``, as it did on every
     chain with limits before: it runs to its evaluation limit on chains of
     several pieces (300 evaluations, ~12,000 model evaluations, in each of 4
-    rounds on the closed curve with ``max_length``).
+    rounds on the closed curve with ``max_length``), so it stops after
+    ``SLSQP_STALL`` evaluations without progress.
     """
     v = chain.ineq(x)[0]
     if float(np.max(v)) <= FEAS_TOL:
@@ -357,7 +360,8 @@ def _meet_limits(chain, res, x, ok, message, n_eq, lower, max_iter, xtol, max_ev
             break
         active |= broken   # more pieces came out too long: hold them too
     out = minimize(_as_objective(res), x, eq=chain.eq if n_eq else None, n_eq=n_eq,
-                   ineq=chain.ineq, n_ineq=len(v), lower=lower, max_eval=max_eval)
+                   ineq=chain.ineq, n_ineq=len(v), lower=lower, max_eval=max_eval,
+                   stall=SLSQP_STALL)
     return out.x, out.converged, out.message, evaluations + out.evaluations, None
 
 

@@ -4,7 +4,11 @@ A thin extension of the shared wrapper ``engine.slsqp.minimize``, which has
 equality constraints only; the blade limits of the piecewise fit (maximum
 curvature, maximum length, no inflection) are inequalities c(x) ≤ 0.
 Same conventions: ``fun(x) -> (f, grad)``, constraints return (values,
-Jacobian), RoundoffLimited means "probably done".
+Jacobian), RoundoffLimited means "probably done".  With ``stall`` it also
+stops when that many evaluations in a row made no progress (neither a
+smaller least violation nor a better feasible objective): on the chains of
+the blade tests it found its least violation within the first 100 of its
+300 evaluations and then wandered, each evaluation a whole chain's residuals.
 """
 
 import dataclasses
@@ -24,8 +28,15 @@ class Outcome:
 
 
 def minimize(fun, x0, *, eq=None, n_eq=0, ineq=None, n_ineq=0, lower=None, upper=None,
-             eq_tol=1e-12, feas_tol=1e-10, ftol_rel=1e-14, xtol_rel=1e-12, max_eval=400):
-    """Minimize ``fun`` subject to ``eq(x) = 0``, ``ineq(x) ≤ 0`` and bounds."""
+             eq_tol=1e-12, feas_tol=1e-10, ftol_rel=1e-14, xtol_rel=1e-12, max_eval=400,
+             stall=None):
+    """Minimize ``fun`` subject to ``eq(x) = 0``, ``ineq(x) ≤ 0`` and bounds.
+
+    ``stall``: stop after that many evaluations in a row that lowered neither
+    the least constraint violation seen (by 0.1 %) nor the best feasible
+    objective (by 1e-9 relative); the answer is then the best feasible point,
+    or with none the last one (as at the evaluation limit).
+    """
     x0 = np.asarray(x0, dtype=float)
     n = len(x0)
     opt = nlopt.opt(nlopt.LD_SLSQP, n)
@@ -36,6 +47,7 @@ def minimize(fun, x0, *, eq=None, n_eq=0, ineq=None, n_ineq=0, lower=None, upper
         opt.set_upper_bounds(np.asarray(upper, dtype=float))
         x0 = np.minimum(x0, upper)
     best = {"x": x0.copy(), "f": np.inf, "viol": np.inf, "evals": 0}
+    least = {"x": x0.copy(), "viol": np.inf, "f": np.inf, "since": 0}
 
     def violation(x):
         v = 0.0
@@ -63,10 +75,22 @@ def minimize(fun, x0, *, eq=None, n_eq=0, ineq=None, n_ineq=0, lower=None, upper
             f, g = 1e300, np.zeros(n)
         if grad.size > 0:
             grad[:] = g
+        if stall is not None:
+            least["last"] = x.copy()
+            viol = violation(x)
+            gain = viol < (1.0 - 1e-3) * least["viol"] or \
+                (viol <= feas_tol and f < least["f"] - 1e-9 * abs(least["f"]))
+            if viol < least["viol"]:
+                least.update(x=x.copy(), viol=viol)
+            if viol <= feas_tol and f < least["f"]:
+                least["f"] = f
+            least["since"] = 0 if gain else least["since"] + 1
         if f < best["f"]:
             viol = violation(x)
             if viol <= feas_tol:
                 best.update(x=x.copy(), f=f, viol=viol)
+        if stall is not None and least["since"] >= stall:
+            raise nlopt.ForcedStop("no progress in %d evaluations" % stall)
         return float(f)
 
     def wrap(func):
@@ -98,6 +122,8 @@ def minimize(fun, x0, *, eq=None, n_eq=0, ineq=None, n_ineq=0, lower=None, upper
         x, converged, message = best["x"], True, "roundoff-limited: kept the best feasible point"
     except (RuntimeError, ValueError, nlopt.ForcedStop) as exc:  # ForcedStop: not a RuntimeError
         x, converged, message = best["x"], False, "SLSQP stopped (%s)" % exc
+        if stall is not None and not np.isfinite(best["f"]):
+            x = least["last"]   # no feasible point: where it stopped, as at the evaluation limit
     try:
         f = float(fun(x)[0])
     except (ValueError, ArithmeticError):
