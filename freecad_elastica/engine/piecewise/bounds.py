@@ -15,7 +15,9 @@ search stops (:class:`OutOfWork`): ``fit_piecewise`` returns the best
 chain it had fitted, saying so (a chain within the tolerance is a correct
 result, perhaps with more pieces than the whole search would give), or,
 with none yet, raises an ``ElasticaError`` saying the tolerance could not
-be met within ``max_segments`` pieces.
+be met within ``max_segments`` pieces.  ``least_pieces`` is the fewest
+pieces a ``max_length`` allows any chain within the tolerance (the merge
+pass does not try fewer).
 
 The fits differ in cost by 10x and more (a verdict on a rough span runs
 its local solves to their limits), so the budget also bounds the *work*,
@@ -34,6 +36,9 @@ tests (each search's work at its last check): at most 35,000 units per
 expected piece for G0 and G1, 45,000 × 3 for G2 (the stadium with its
 transitions), 136,000 per allowed piece with ``max_length`` on the closed
 curve; ``WORK_PER_PIECE`` and ``G2_WORK`` leave 1.7x over the first two.
+(Those were measured before the searches got cheaper: the whole search of
+the closed curve with ``max_length`` = 45 mm now takes 88,600 units, was
+1,252,000; the G2 stadium 313,000, was 636,000.)
 A 300-step random walk at tolerance 2 (9 pieces expected) stops at
 540,000 units, about two minutes on one core, where it ran for more than
 ten.  The check is made before each fit, so a search ends at most one fit

@@ -14,6 +14,10 @@ worst-case bound):
   cubic least-squares fit in arc length over a window of neighbours
   (periodic for closed input), which is exact for cubics and accurate to
   O(h³) on smooth curves.
+* A lower bound on the length of any curve within a distance of every
+  sample (``least_length``, from the samples' convex hull): how
+  ``max_length`` bounds pieces and spans before any fit (``bounds``,
+  ``segmentation``).
 """
 
 import numpy as np
