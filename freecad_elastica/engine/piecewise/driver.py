@@ -415,6 +415,9 @@ def _segmentations(task, fitter, s_work, last, progress, max_segments, compare_b
             cap = min(cap, best.pieces)
             if first.pieces >= cap:
                 continue  # splitting can only add pieces: it cannot beat the best
-        found = refine.split_loop(task, judge, first.cands, cap, first=first)
-        if found.better_than(progress.best):
-            progress.best = found
+        # its first chain is fitted again (deterministic, the same): a split loop is
+        # then one run of joint fits, growing by a piece a round, as before
+        found = refine.split_loop(task, judge, first.cands, cap)
+        if found.better_than(progress.best) or (progress.best is first
+                                                 and not first.better_than(found)):
+            progress.best = found  # (its own split loop's answer replaces a deferred chain)

@@ -202,25 +202,20 @@ def _minimax(task, best, offer, missing, common):
         dist = assign_to_chain(trial.pieces, task.data_pts, task.closed)[2]
 
 
-def split_loop(task, fitter, cands, cap, *, split_all=False, defer=False, first=None):
+def split_loop(task, fitter, cands, cap, *, split_all=False, defer=False):
     """Joint fit, measure, split the worst piece (§5) until within tolerance (or ``cap`` pieces).
 
     ``split_all``: §5's plain bisection, every piece outside the tolerance
     split in its middle in the same round (the blade limits still one by one).
     ``defer``: when the first chain misses the tolerance, return it at once
-    (``Found.deferred``) instead of splitting; ``first``: such a deferred
-    ``Found`` of ``cands``, whose chain fit is then not repeated.
+    (``Found.deferred``) instead of splitting.
     """
     tol_n = task.tol
     search_count = len(cands)
     cands = list(cands)
     best, stalled, tol_splits = None, 0, 0
     while True:
-        if first is not None:
-            outcome, dev, owner, dist = first.outcome, first.dev, first.owner, first.dist
-            first = None
-        else:
-            outcome, dev, owner, dist = fit_chain(task, fitter, cands)
+        outcome, dev, owner, dist = fit_chain(task, fitter, cands)
         if defer and best is None and not (np.max(dev) <= tol_n and outcome.violation < JOIN_TOL):
             return Found(outcome, list(cands), owner, dist, dev, search_count, False, tol_n,
                          0, True)
