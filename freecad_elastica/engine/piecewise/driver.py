@@ -413,8 +413,8 @@ def _segmentations(task, fitter, s_work, last, progress, max_segments, compare_b
         cap = max_segments
         if best is not None and best.converged:
             cap = min(cap, best.pieces)
-            if first.pieces >= cap:
-                continue  # splitting can only add pieces: it cannot beat the best
+        if first.pieces >= cap:
+            continue  # splitting only adds pieces: it cannot beat the best, or max_segments
         # its first chain is fitted again (deterministic, the same): a split loop is
         # then one run of joint fits, growing by a piece a round, as before
         found = refine.split_loop(task, judge, first.cands, cap)
