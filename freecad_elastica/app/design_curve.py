@@ -13,7 +13,7 @@ import FreeCAD as App
 import Part
 
 from . import design_ends, geometry_out
-from .errors import FitInputError
+from .errors import FitInputError, with_defaults
 
 KINDS = ("classical", "similarity", "turn_limited", "similarity_turn_limited",
          "min_variation", "similarity_min_variation")
@@ -36,12 +36,7 @@ DEFAULTS = {
 
 def options(**given):
     """Defaults updated by ``given``; FitInputError for unknown keys or bad values."""
-    unknown = sorted(set(given) - set(DEFAULTS))
-    if unknown:
-        raise FitInputError("unknown option(s) %s; known: %s"
-                            % (", ".join(unknown), ", ".join(sorted(DEFAULTS))))
-    opts = dict(DEFAULTS)
-    opts.update(given)
+    opts = with_defaults(DEFAULTS, given)
     if opts["kind"] not in KINDS:
         raise FitInputError("kind must be one of %s; got %r" % (", ".join(KINDS), opts["kind"]))
     if opts["output"] not in OUTPUTS:

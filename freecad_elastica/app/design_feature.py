@@ -11,7 +11,7 @@ import Part
 
 from . import design_curve
 from .feature_properties import add_missing_properties
-from .errors import FitInputError, RecomputeError
+from .errors import FitInputError, RecomputeError, StatelessProxy
 
 #: (type, name, tooltip, option) of the inputs
 INPUTS = (
@@ -78,7 +78,7 @@ def picks(obj):
     return out
 
 
-class ElasticaDesign:
+class ElasticaDesign(StatelessProxy):
     """Proxy: designs the curve between the linked ends on every recompute."""
 
     def __init__(self, obj):
@@ -121,16 +121,6 @@ class ElasticaDesign:
         # FreeCAD marks the object Invalid and reports the message
         raise RecomputeError("%s cannot design: %s" % (obj.Label, message))
 
-    # state lives in properties (both spellings, 0.20 and 1.0)
-    def __getstate__(self):
-        return None
-
-    def __setstate__(self, state):
+    def forget(self):
         self.design = None
         self.pending = None
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        self.__setstate__(state)

@@ -28,7 +28,7 @@ interpolating its vertices (piecewise_discrete).
 import Part
 
 from . import edges_in, fitting, piecewise_mode, property_layout
-from .errors import RecomputeError
+from .errors import RecomputeError, StatelessProxy
 
 MODES = ("single", "piecewise")
 
@@ -182,7 +182,7 @@ def _zeros(results):
             for typ, name, _ in results if not typ.endswith("String")}
 
 
-class ElasticaFit:
+class ElasticaFit(StatelessProxy):
     """Proxy: fits the linked source on every recompute, in its ``Mode``."""
 
     #: the piecewise options' property names (ElasticaPiecewise has its own)
@@ -286,16 +286,6 @@ class ElasticaFit:
         piecewise_mode.write_values(obj, values)
         raise RecomputeError("%s cannot fit: %s" % (obj.Label, message))
 
-    # state lives in properties: nothing to serialise (both spellings, 0.20 and 1.0)
-    def __getstate__(self):
-        return None
-
-    def __setstate__(self, state):
+    def forget(self):
         self.fit = None
         self.cache = None
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        self.__setstate__(state)

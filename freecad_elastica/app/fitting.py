@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import engine
 from . import geometry_out
-from .errors import FitInputError
+from .errors import FitInputError, with_defaults
 
 MODELS = ("continuous", "discrete")
 OUTPUTS = ("bspline", "polyline", "both")
@@ -34,12 +34,7 @@ ARC_K = -1.0
 
 def options(**given):
     """Defaults updated by ``given``; FitInputError for unknown keys or bad values."""
-    unknown = sorted(set(given) - set(DEFAULTS))
-    if unknown:
-        raise FitInputError("unknown option(s) %s; known: %s"
-                            % (", ".join(unknown), ", ".join(sorted(DEFAULTS))))
-    opts = dict(DEFAULTS)
-    opts.update(given)
+    opts = with_defaults(DEFAULTS, given)
     if opts["model"] not in MODELS:
         raise FitInputError("model must be one of %s; got %r" % (MODELS, opts["model"]))
     if opts["output"] not in OUTPUTS:

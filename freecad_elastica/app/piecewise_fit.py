@@ -17,7 +17,7 @@ import Part
 
 from .. import engine
 from . import geometry_out, piecewise_discrete
-from .errors import FitInputError
+from .errors import FitInputError, with_defaults
 
 CONTINUITIES = ("G0", "G1", "G2")
 MODELS = ("continuous", "discrete")
@@ -44,12 +44,7 @@ CHECKS = 8
 
 def options(**given):
     """Defaults updated by ``given``; FitInputError for unknown keys or bad values."""
-    unknown = sorted(set(given) - set(DEFAULTS))
-    if unknown:
-        raise FitInputError("unknown option(s) %s; known: %s"
-                            % (", ".join(unknown), ", ".join(sorted(DEFAULTS))))
-    opts = dict(DEFAULTS)
-    opts.update(given)
+    opts = with_defaults(DEFAULTS, given)
     if opts["continuity"] not in CONTINUITIES:
         raise FitInputError("continuity must be one of %s; got %r"
                             % (CONTINUITIES, opts["continuity"]))

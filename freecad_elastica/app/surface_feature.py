@@ -22,7 +22,7 @@ import FreeCAD as App
 import Part
 
 from . import surface_fit
-from .errors import FitInputError, RecomputeError
+from .errors import FitInputError, RecomputeError, StatelessProxy
 from .feature_properties import add_missing_properties
 
 #: (type, name, tooltip, option) of the inputs
@@ -120,7 +120,7 @@ def _earlier(cache, key):
     return cache[1]
 
 
-class ElasticaSurface:
+class ElasticaSurface(StatelessProxy):
     """Proxy: cuts and fits the linked face on every recompute (module doc)."""
 
     def __init__(self, obj):
@@ -176,19 +176,9 @@ class ElasticaSurface:
                            "Status": "failed: " + message})
         raise RecomputeError("%s cannot rationalize: %s" % (obj.Label, message))
 
-    # state lives in properties (both spellings, 0.20 and 1.0)
-    def __getstate__(self):
-        return None
-
-    def __setstate__(self, state):
+    def forget(self):
         self.fit = None
         self.cache = None
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        self.__setstate__(state)
 
 
 def write_values(obj, values):

@@ -22,7 +22,7 @@ import FreeCAD as App
 import Part
 
 from . import geometry_out, surface_sections
-from .errors import FitInputError
+from .errors import FitInputError, with_defaults
 
 CONTINUITIES = ("G0", "G1", "G2")
 #: default options of a new surface feature (tolerance in mm)
@@ -37,12 +37,7 @@ SOURCE_GRID = 15
 
 def options(**given):
     """Checked options: ``count``, ``samples``, ``tolerance``, ``continuity``, ``spacing``."""
-    unknown = sorted(set(given) - set(DEFAULTS))
-    if unknown:
-        raise FitInputError("unknown option(s) %s; known: %s"
-                            % (", ".join(unknown), ", ".join(sorted(DEFAULTS))))
-    opts = dict(DEFAULTS)
-    opts.update(given)
+    opts = with_defaults(DEFAULTS, given)
     if opts["continuity"] not in CONTINUITIES:
         raise FitInputError("continuity must be one of %s; got %r"
                             % (", ".join(CONTINUITIES), opts["continuity"]))

@@ -63,6 +63,17 @@ def _environment():
     return env
 
 
+def check_reply(reply):
+    """Raise for a failed job ``reply``: ValueError with the message for input the user can
+    fix, else RuntimeError with its last line (the whole message goes to the report view)."""
+    if reply["ok"]:
+        return
+    if not reply.get("user_error"):
+        App.Console.PrintError("Elastica: %s\n" % reply["message"])
+        raise RuntimeError(reply["message"].strip().splitlines()[-1])
+    raise ValueError(reply["message"])
+
+
 class EngineJob:
     """One engine request; start it, then either it reports ``on_done`` or you cancel it.
 

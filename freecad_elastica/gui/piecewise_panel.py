@@ -245,11 +245,7 @@ class PiecewisePage:
         self.job, self.then = None, None
         self.set_busy(False)
         try:
-            if not reply["ok"]:
-                if not reply.get("user_error"):
-                    App.Console.PrintError("Elastica: %s\n" % reply["message"])
-                    raise RuntimeError(reply["message"].strip().splitlines()[-1])
-                raise ValueError(reply["message"])
+            fit_worker.check_reply(reply)
             self.fit = piecewise_fit.PlanarPiecewise(curve, reply["result"], opts)
             self.fit_opts = opts
             self.show_result()

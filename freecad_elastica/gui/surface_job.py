@@ -120,11 +120,7 @@ class SurfaceRun:
     def done(self, reply):
         self._finish()
         try:
-            if not reply["ok"]:
-                if not reply.get("user_error"):
-                    App.Console.PrintError("Elastica: %s\n" % reply["message"])
-                    raise RuntimeError(reply["message"].strip().splitlines()[-1])
-                raise ValueError(reply["message"])
+            fit_worker.check_reply(reply)
             doc = self.obj.Document  # the document (or the face) may have gone meanwhile
             if doc.Name not in App.listDocuments() or doc.getObject(self.obj.Name) is None:
                 raise ValueError("the face's document or object was closed during the fit")

@@ -84,7 +84,6 @@ def failure_shown(doc):
     guikit.shot("failed_feature.png")
 
 
-_HELD = []
 #: the Combo View's default width in FreeCAD 0.20 (px)
 COMBO_WIDTH = 270
 INPUTS = ("QAbstractButton", "QAbstractSpinBox", "QComboBox", "QAbstractItemView")
@@ -104,13 +103,8 @@ def fits_and_explains(name, form):
     horizontal scrolling, a tooltip on every input."""
     from PySide import QtGui
     settle(5)
-    area = form.parentWidget()
-    while area is not None and not isinstance(area, QtGui.QScrollArea):
-        area = area.parentWidget()
+    area = guikit.scroll_area(form)
     room = area.viewport().width()
-    # freeing the scroll area's wrapper here would also invalidate the form's (Shiboken
-    # drops the wrappers it sees as its children): keep it for the rest of the run
-    _HELD.append(area)
     check("%s: Combo View about %d px wide" % (name, COMBO_WIDTH), room <= COMBO_WIDTH, room)
     need = form.minimumSizeHint().width()
     check("%s: the form's minimum width fits" % name, need <= room, (need, room))

@@ -23,7 +23,6 @@ sys.path.insert(0, ROOT)
 from tests.freecad.gui import guikit  # noqa: E402
 from tests.freecad.gui.guikit import OUT, check, panel, press, settle, wait_until  # noqa: E402
 
-_HELD = []
 PARAMS = "User parameter:BaseApp/Preferences/Mod/Elastica"
 SECTIONS, SAMPLES = 6, 60
 
@@ -50,13 +49,8 @@ def fits_narrow_combo_view(form, width=270):
     dock = mw.findChild(QtGui.QDockWidget, "Combo View")
     mw.resizeDocks([dock], [width], QtCore.Qt.Horizontal)
     settle(5)
-    area = form.parentWidget()
-    while area is not None and not isinstance(area, QtGui.QScrollArea):
-        area = area.parentWidget()
+    area = guikit.scroll_area(form)
     room = area.viewport().width()
-    # freeing the scroll area's wrapper would also invalidate the form's (Shiboken drops
-    # the wrappers it sees as its children; gui_panels.py does the same): keep it
-    _HELD.append(area)
     check("panel fits a %d px Combo View" % width,
           form.minimumSizeHint().width() <= room and not area.horizontalScrollBar().isVisible(),
           (form.minimumSizeHint().width(), room))

@@ -141,3 +141,18 @@ def visible_number(name):
     """``Number`` of the visible spin box ``name`` (None if none is shown)."""
     found = visible("QAbstractSpinBox", name)
     return Number(found[0]) if found else None
+
+
+_HELD_AREAS = []
+
+
+def scroll_area(form):
+    """The task view's scroll area around ``form``, kept alive for the rest of the run:
+    freeing its wrapper would also invalidate the form's (Shiboken drops the wrappers it
+    sees as its children)."""
+    from PySide import QtGui
+    area = form.parentWidget()
+    while area is not None and not isinstance(area, QtGui.QScrollArea):
+        area = area.parentWidget()
+    _HELD_AREAS.append(area)
+    return area
