@@ -19,14 +19,11 @@ constraints (for G2 a curvature match that the single fits ignore).
 * ``merge`` then joins neighbours whenever one elastica serves both
   (heredity fails at times, and for a closed curve the pieces at the seam).
 
-With ``max_length`` a span is rejected unfitted when its samples show it
-too long for any piece that passes (``SpanFitter.too_long``: their convex
-hull, ``geometry.least_length``); §5's bisection then splits it at once.
-
-Spans are index pairs on the working sample; for a closed curve indices run
-modulo the number of distinct points, so a span may wrap over the seam.
-A span too short to split further that still fails is kept and flagged:
-the fit then reports which piece cannot meet the tolerance or a limit.
+With ``max_length`` a span its samples' convex hull shows too long for any passing piece
+is rejected unfitted (``SpanFitter.too_long``) and split at once by the bisection.  Spans
+are index pairs on the working sample (for a closed curve modulo the distinct points: a
+span may wrap over the seam).  A span too short to split further that still fails is kept
+and flagged: the fit then reports which piece cannot meet the tolerance or a limit.
 """
 
 import dataclasses
@@ -471,8 +468,7 @@ def greedy(fitter, first, last, *, max_segments, min_pieces=1):
         a, best = i + MIN_SPAN, fitter(i, i + MIN_SPAN)
         if best.ok:
             a, best, bad = _longest(fitter, i, a, best, bad, guess)
-            # the first rejection past ``a`` ends this piece: believe it only
-            # once the full fitter agrees, else search on from there
+            # the first rejection past ``a`` ends this piece once the full fitter agrees
             for _ in range(CONFIRMS):
                 if bad > hi:
                     break
@@ -553,9 +549,8 @@ def balance(fitter, cands, *, passes=1):
     cands = list(cands)
     for _ in range(passes):
         moved = False
-        # last join first: greedy pieces overrun to the right, so the last
-        # piece's far end (the curve's end) is right, and each join handled
-        # fixes the far end of the piece before it
+        # last join first: greedy pieces overrun to the right, so the last piece's far end
+        # (the curve's end) is right, and each join handled fixes the one before it
         for k in range(len(cands) - 1, 0, -1):
             a, b0, c = cands[k - 1].i, cands[k].i, cands[k].j
             w = min(b0 - a, c - b0) // 2
