@@ -17,6 +17,12 @@ import nlopt
 import numpy as np
 
 
+#: rejected Gauss–Newton trials in a row that end a solve (μ grown 4¹²-fold, ~1.7e7): each
+#: costs a whole chain's residuals, and on the G2 stadium the solves that went on to μ = 1e12
+#: (up to 40 trials) found no descent step after the 12th
+MAX_REJECTED = 12
+
+
 @dataclasses.dataclass
 class Outcome:
     x: np.ndarray
@@ -173,6 +179,7 @@ def gauss_newton(residuals, x0, *, eq=None, lower=None, max_iter=60, xtol=1e-13)
         return x, evaluations, False, "stopped: the start gives non-finite residuals"
     message, converged = "iteration limit (%d) reached" % max_iter, False
     for _ in range(max_iter):
+        rejected = 0
         A = J.T @ J
         g = J.T @ r
         D = np.diag(np.maximum(np.diag(A), 1e-12 * max(np.max(np.diag(A)), 1e-300)))
@@ -199,7 +206,8 @@ def gauss_newton(residuals, x0, *, eq=None, lower=None, max_iter=60, xtol=1e-13)
                     and np.all(np.isfinite(C_t))):
                 break
             mu *= 4.0
-            if mu > 1e12:  # no descent left at this point: a (local) minimum
+            rejected += 1
+            if mu > 1e12 or rejected >= MAX_REJECTED:  # no descent left here: a (local) minimum
                 return x, evaluations, True, "stopped: no further decrease of the merit"
         step = float(np.max(np.abs(dx) / np.maximum(np.abs(x), 1.0)))
         gain = m_x - m_t
