@@ -7,7 +7,8 @@
 #   ELASTICA_CHROOT=/some/dir tools/freecad1_chroot.sh
 #
 # The checkout is copied to <chroot>/work/elastica (no .git); /proc is bound
-# for the run and unbound afterwards.  Not part of .ci/run (CI time budget).
+# for the run and unbound afterwards (where bind mounts are not allowed the tests run
+# without /proc).  tools/test.sh, and so .ci/run, runs it after the FreeCAD 0.20.2 suites.
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 dir=${ELASTICA_CHROOT:-/var/tmp/elastica-trixie}
@@ -22,7 +23,13 @@ if [ ! -x "$dir/usr/bin/freecadcmd" ]; then
         --no-install-recommends freecad python3-numpy python3-scipy python3-nlopt python3-pytest"
 fi
 
-mountpoint -q "$dir/proc" || { mount --bind /proc "$dir/proc"; trap 'umount "$dir/proc"' EXIT; }
+if ! mountpoint -q "$dir/proc"; then
+    if mount --bind /proc "$dir/proc" 2>/dev/null; then
+        trap 'umount "$dir/proc"' EXIT
+    else
+        echo "FreeCAD 1.0 chroot: /proc could not be bound here; running without it"
+    fi
+fi
 rm -rf "$dir/work/elastica"
 mkdir -p "$dir/work/elastica"
 (cd "$here" && tar cf - --exclude=.git --exclude=__pycache__ --exclude=test-output .) \
