@@ -27,7 +27,8 @@ interpolating its vertices (piecewise_discrete).
 
 import Part
 
-from . import edges_in, fitting, piecewise_mode, property_layout
+from . import edges_in, fitting, geometry_out, piecewise_fit, piecewise_mode, property_layout, \
+    sketch_follow
 from .errors import RecomputeError, StatelessProxy
 
 MODES = ("single", "piecewise")
@@ -231,6 +232,7 @@ class ElasticaFit(StatelessProxy):
         except ValueError as exc:  # FitInputError and the engine's ElasticaError
             self.fail(obj, str(exc))
             return
+        sketch_follow.refresh(obj, fit, lambda s: piecewise_fit.fill_sketch(s, fit))
         self.fit = self.last_pieces = fit  # kept across a switch to single mode and back
         obj.Shape = fit.global_shape()
         obj.Placement = fit.placement
@@ -259,6 +261,8 @@ class ElasticaFit(StatelessProxy):
             self.fail(obj, str(exc))
             return
         self.cache = (key, fit)
+        sketch_follow.refresh(obj, fit, lambda s: geometry_out.fill_sketch(
+            s, fit.local_geometries(), fit.options["construction"]))
         self.fit = fit
         shape = fit.bspline.toShape()
         shape.Placement = fit.placement

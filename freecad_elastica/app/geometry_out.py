@@ -138,6 +138,13 @@ def write_sketch(doc, placement, geometries, construction=False, name="ElasticaS
     if label:
         sketch.Label = label
     sketch.Placement = placement
+    fill_sketch(sketch, geometries, construction)
+    return sketch
+
+
+def fill_sketch(sketch, geometries, construction=False):
+    """Add ``geometries`` to ``sketch``, consecutive line segments tied by coincidences."""
+    import Sketcher  # noqa: F401
     first = sketch.GeometryCount
     sketch.addGeometry(list(geometries), bool(construction))
     constraints = []
@@ -147,4 +154,3 @@ def write_sketch(doc, placement, geometries, construction=False, name="ElasticaS
             constraints.append(Sketcher.Constraint("Coincident", first + i, 2, first + i + 1, 1))
     if constraints:
         sketch.addConstraint(constraints)
-    return sketch

@@ -276,9 +276,14 @@ def write_sketch(doc, fit, name="ElasticaPiecewise", label=None):
     if label:
         sketch.Label = label
     sketch.Placement = fit.placement
+    fill_sketch(sketch, fit)
+    return sketch
+
+
+def fill_sketch(sketch, fit):
+    """Add the pieces' B-splines and the join constraints to ``sketch``."""
     first = sketch.GeometryCount
     sketch.addGeometry(list(fit.bsplines), bool(fit.options["construction"]))
     constraints = fit.constraints(first)
     if constraints:
         sketch.addConstraint(constraints)
-    return sketch

@@ -14,7 +14,7 @@ import FreeCAD as App
 import FreeCADGui as Gui
 from PySide import QtGui
 
-from ..app import design_api, design_curve, design_feature
+from ..app import design_api, design_curve, design_feature, sketch_follow
 from . import coin_lines, quantity, resources
 
 CREATE = ("both", "sketch", "feature")
@@ -179,6 +179,8 @@ class DesignTaskPanel:
                 made.append(design_api.write_design_sketch(doc, design))
             if choice in ("both", "feature"):
                 made.append(design_api.add_design_feature(self.first, self.second, design))
+            if choice == "both":     # the sketch shows the feature's curve from now on
+                sketch_follow.attach(made[0], made[1])
         doc.recompute()
         record = getattr(Gui, "doCommandSkip", None) or (lambda line: App.Console.PrintLog(line + "\n"))
         picks = ", ".join("(App.getDocument(%r).getObject(%r), %r)" % (o.Document.Name, o.Name, s)

@@ -15,7 +15,7 @@ import FreeCAD as App
 import FreeCADGui as Gui
 from PySide import QtGui
 
-from ..app import api
+from ..app import api, sketch_follow
 from . import fit_page, piecewise_panel, resources
 
 #: the entries of the panel's modeBox (resources/ui/fit_mode_panel.ui) and of each page's createBox
@@ -123,6 +123,8 @@ class FitTaskPanel:
                 made.append(page.write_sketch(fit))
             if choice in ("both", "feature"):
                 made.append(page.write_feature(fit))
+            if choice == "both":     # the sketch shows the feature's curve from now on
+                sketch_follow.attach(made[0], made[1])
         doc.recompute()
         page.record_macro(choice, fit.options)
         return made

@@ -103,6 +103,8 @@ def main():
     check("ElasticaFit shape within tolerance", d <= fit.Tolerance, d)
     check("ElasticaFit view provider", fit.ViewObject.Proxy.__class__.__name__ == "ViewProviderElasticaFit")
     check("comb drawn", fit.ViewObject.ShowComb and fit.ViewObject.Proxy.comb_root.getNumChildren() > 0)
+    link = getattr(out, "FollowsFit", None)
+    check("the sketch follows its feature", link is not None and link.Name == fit.Name)
 
     # the comb toggle works on the selected fit
     Gui.Selection.clearSelection()
@@ -128,6 +130,11 @@ def main():
     form.findChild(__import__("PySide").QtGui.QSpinBox, "samplesBox").setValue(60)
     press(buttons, "Ok")
     check("edit applied", fit.Samples == 60 and fit.Status.startswith("ok"), fit.Status)
+    import Part
+    spline = [g for g in out.Geometry if g.TypeId == "Part::GeomBSplineCurve"][0].toShape()
+    spline.Placement = out.Placement
+    gap = max(fit.Shape.distToShape(Part.Vertex(p))[0] for p in spline.discretize(30))
+    check("edit: the sketch shows the refitted curve", gap < 1e-6, gap)
 
     # Fit Discrete Elastica: a sketch holding the polyline (its natural form) and the B-spline
     Gui.Selection.clearSelection()
