@@ -20,7 +20,9 @@ if [ ! -x "$dir/usr/bin/freecadcmd" ]; then
     [ -x "$dir/usr/bin/apt-get" ] || debootstrap --variant=minbase trixie "$dir" "$mirror"
     cp /etc/resolv.conf "$dir/etc/resolv.conf"
     chroot "$dir" sh -c "apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y \
-        --no-install-recommends freecad python3-numpy python3-scipy python3-nlopt python3-pytest"
+        --no-install-recommends freecad python3-numpy python3-scipy python3-nlopt python3-pytest \
+        python3-pytest-xdist python3-matplotlib python3-mpmath python3-hypothesis \
+        python3-distributed python3-dask"
 fi
 
 if ! mountpoint -q "$dir/proc"; then

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Install what is needed (tools/setup.sh), then run every test: the engine and headless
 # FreeCAD suites with pytest under /usr/bin/python3 (the engine suite on both cores with
-# pytest-xdist), the GUI test under xvfb-run, then the headless FreeCAD tests again under
-# FreeCAD 1.0 in a Debian 13 chroot (tools/freecad1_chroot.sh; built on first use, ~2 minutes).
+# pytest-xdist), the GUI test under xvfb-run, then the headless FreeCAD and engine tests again
+# under FreeCAD 1.0 in a Debian 13 chroot (tools/freecad1_chroot.sh; built on first use, ~2 min).
 # Fails when any suite fails or when pytest collects no test (exit code 5).
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -25,9 +25,14 @@ run_pytest "engine tests" -n 2 --durations=25 tests/engine   # pytest-xdist: bot
 run_pytest "headless FreeCAD tests" tests/freecad
 echo "=== GUI tests (FreeCAD under xvfb-run)"
 sh tests/freecad/gui/run.sh || { echo "GUI tests: FAILED"; status=1; }
-echo "=== headless FreeCAD tests under FreeCAD 1.0 (Debian 13 chroot)"
-sh tools/freecad1_chroot.sh tests/freecad
-rc=$?
-if [ $rc -eq 5 ]; then echo "FreeCAD 1.0 tests: pytest collected no tests — failing"; rc=1; fi
-[ $rc -eq 0 ] || { echo "FreeCAD 1.0 tests: FAILED (exit $rc)"; status=1; }
+run_freecad1() {  # name, pytest arguments... (inside the Debian 13 chroot)
+  local name=$1; shift
+  echo "=== $name"
+  sh tools/freecad1_chroot.sh "$@"
+  local rc=$?
+  if [ $rc -eq 5 ]; then echo "$name: pytest collected no tests — failing"; rc=1; fi
+  [ $rc -eq 0 ] || { echo "$name: FAILED (exit $rc)"; status=1; }
+}
+run_freecad1 "headless FreeCAD tests under FreeCAD 1.0 (Debian 13 chroot)" tests/freecad
+run_freecad1 "engine tests under FreeCAD 1.0's Python 3.13, numpy 2, scipy 1.15" -n 2 tests/engine
 exit $status

@@ -32,13 +32,13 @@ def three_elastica_chain(shapes=CHAIN_SHAPES, elastica_class=None):
     end, angle = np.zeros(2), 0.0
     for k, s0, ell, S in shapes:
         base = elastica_class(k, s0, ell, S, 0.0, 0.0, 0.0)
-        phi = angle - float(base.tangent_angle(0.0))
+        phi = angle - float(base.tangent_angle(0.0)[0])
         turned = elastica_class(k, s0, ell, S, phi, 0.0, 0.0)
         x0, y0 = end - np.asarray(turned.points(np.array([0.0])))[0]
         piece = elastica_class(k, s0, ell, S, phi, x0, y0)
         chain.append(piece)
         end = np.asarray(piece.points(np.array([1.0])))[0]
-        angle = float(piece.tangent_angle(1.0))
+        angle = float(piece.tangent_angle(1.0)[0])
     return chain
 
 

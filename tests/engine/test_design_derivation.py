@@ -152,7 +152,7 @@ def _slsqp(kind, psi0, psiN, Lx, n, alpha, beta, start):
             return alpha * np.sum(np.diff(psi) ** 2) + beta / np.cos(psi).sum()
         cons = [{"type": "eq", "fun": lambda y: np.sin(_full2(y, psi0, psiN)).sum()}]
     res = minimize(energy, start, method="SLSQP", constraints=cons,
-                   options={"ftol": 1e-14, "maxiter": 500})
+                   options={"ftol": 1e-12, "maxiter": 1000})
     return res
 
 

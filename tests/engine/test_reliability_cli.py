@@ -15,7 +15,7 @@ from freecad_elastica.engine.examples import bezier_points
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 P = bezier_points("C-deep", 60)
-CSV = "x,y\n" + "\n".join("%r,%r" % tuple(p) for p in P) + "\n"
+CSV = "x,y\n" + "\n".join("%.17g,%.17g" % tuple(p) for p in P) + "\n"
 
 
 def refusal(capsys, argv, *words):
@@ -93,7 +93,7 @@ def test_utf16_and_bom_files_are_read(tmp_path, capsys):
 def test_json_of_an_exact_arc_is_strict_and_reads_back(tmp_path):
     arc = CircularArc(ell=2.0, S=3.0, phi=0.4, x0=1.0, y0=-1.0)
     src = tmp_path / "arc.csv"
-    src.write_text("\n".join("%r,%r" % tuple(p) for p in arc.points(50)))
+    src.write_text("\n".join("%.17g,%.17g" % tuple(p) for p in arc.points(50)))
     env = dict(os.environ, PYTHONPATH=ROOT)
     proc = subprocess.run([sys.executable, "-m", "freecad_elastica", "fit", str(src), "--json",
                            str(tmp_path / "arc.json")], env=env, capture_output=True, text=True,
@@ -112,6 +112,6 @@ def test_json_of_an_exact_arc_is_strict_and_reads_back(tmp_path):
 
 def test_quoted_csv_cells_are_read(tmp_path, capsys):
     src = tmp_path / "quoted.csv"
-    src.write_text('"x","y"\n' + "\n".join('"%r","%r"' % tuple(p) for p in P) + "\n")
+    src.write_text('"x","y"\n' + "\n".join('"%.17g","%.17g"' % tuple(p) for p in P) + "\n")
     assert main(["fit", str(src), "--json", str(tmp_path / "q.json")]) == 0
     assert len(json.loads((tmp_path / "q.json").read_text())["points"]) == len(P)

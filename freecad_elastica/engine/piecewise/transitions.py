@@ -40,7 +40,7 @@ def insert(cands, fitter, tol_n, closed):
         ea, eb = cands[a].elastica, cands[b].elastica
         if ea is None or eb is None:
             continue
-        jump = abs(float(ea.curvature(1.0)) - float(eb.curvature(0.0)))
+        jump = abs(float(ea.curvature(1.0)[0]) - float(eb.curvature(0.0)[0]))
         if fitter.jumps is not None:
             # only where the input's own curvature jumps: the single fits know
             # nothing of curvature, and on a smooth input their jumps are artefacts
