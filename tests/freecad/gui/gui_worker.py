@@ -4,7 +4,8 @@ A 10-pole wavy B-spline at 0.5 mm, G1 (about a minute cold): Fit returns
 at once, and while it fits a 100 ms timer in the main window keeps firing; Stop, and the
 dialog's Cancel, end the fitting process within 1 s (seen in /proc, not
 taken from the panel) and leave the document and its undo stack as they
-were.  Writes result_worker.json.
+were.  Then the parametric feature of the same curve, made cold, recomputes
+after a pole move in at most 10 % of the cold CPU time.  Writes result_worker.json.
 """
 
 import os
@@ -138,6 +139,31 @@ def cancel_ends_it(doc, sk, form, buttons):
     check("worker: document and undo stack unchanged after Cancel", state(doc, sk) == before)
 
 
+def warm_recompute(doc, sk):
+    """The parametric feature made cold, then one pole moved by 0.5 % of the length: the
+    recompute refits from the stored chain (CPU time of this process, where both run)."""
+    import Part
+    import freecad_elastica
+    t0 = time.process_time()
+    feat = freecad_elastica.make_fit(sk, mode="piecewise", tolerance=0.5, samples=200)
+    cold = time.process_time() - t0
+    pieces = feat.Pieces
+    check("warm: the cold feature is a long fit (>= 5 s CPU)", cold >= 5.0, "%.1f s" % cold)
+    curve = sk.Geometry[0]
+    poles = curve.getPoles()
+    poles[5] = poles[5] + App.Vector(0.0, 0.005 * curve.length(), 0.0)
+    moved = Part.BSplineCurve()
+    moved.buildFromPoles(poles)
+    sk.Geometry = [moved]
+    t0 = time.process_time()
+    doc.recompute()
+    warm = time.process_time() - t0
+    check("warm: the moved source refits, same pieces", feat.Status.startswith("ok")
+          and feat.Pieces == pieces, feat.Status[:80])
+    check("warm: the recompute takes <= 10 % of the cold fit", warm <= 0.1 * cold,
+          "%.2f s of %.2f s CPU" % (warm, cold))
+
+
 def main():
     Gui.activateWorkbench("ElasticaWorkbench")
     doc = App.newDocument("GuiWorker")
@@ -148,6 +174,7 @@ def main():
     check("worker: no job before", not jobs())
     form, buttons = stop_ends_it(doc, sk, ticks)
     cancel_ends_it(doc, sk, form, buttons)
+    warm_recompute(doc, sk)
 
 
 guikit.run(main, "result_worker.json")
