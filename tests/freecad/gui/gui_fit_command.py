@@ -161,7 +161,8 @@ def main():
     settle(10)
     shot = os.path.join(OUT, "fit_elastica.png")
     Gui.getMainWindow().grab().save(shot)
-    check("screenshot saved", os.path.getsize(shot) > 10000, shot)
+    drawn = guikit.drawn_pixels(shot)
+    check("screenshot saved, curves drawn in it", drawn > 500, "%s: %d pixels" % (shot, drawn))
     # grab() misses the OpenGL view under Xvfb; the view renders itself off screen
     view = Gui.ActiveDocument.ActiveView
     view.viewTop()

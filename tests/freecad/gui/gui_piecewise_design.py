@@ -292,7 +292,8 @@ def main():
     shot = os.path.join(OUT, "piecewise_design_3d.png")
     view.saveImage(shot, 1200, 800, "Current")
     Gui.getMainWindow().grab().save(os.path.join(OUT, "piecewise_design.png"))
-    check("screenshot saved", os.path.getsize(shot) > 10000, shot)
+    drawn = guikit.drawn_pixels(shot)
+    check("screenshot saved, curves drawn in it", drawn > 500, "%s: %d pixels" % (shot, drawn))
 
 
 guikit.run(main, "result_piecewise_design.json")

@@ -161,7 +161,8 @@ def run_command(surface_job):
     Gui.Selection.addSelection(feat)  # its properties in the property editor
     settle()
     guikit.shot("rationalize_surface.png")
-    check("screenshot saved", os.path.getsize(shot) > 10000, shot)
+    drawn = guikit.drawn_pixels(shot)
+    check("screenshot saved, curves drawn in it", drawn > 500, "%s: %d pixels" % (shot, drawn))
     Gui.Selection.clearSelection()
 
     edit(doc, feat, surface_job)

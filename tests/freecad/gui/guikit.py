@@ -83,6 +83,22 @@ def select(*picks):
     settle()
 
 
+def drawn_pixels(path, step=2):
+    """Pixels of the image at ``path`` (every ``step``-th row and column) that differ from
+    their row's most common colour.  The 3D view's background is a vertical gradient, one
+    colour per row, so these are what was drawn: a blank or black view gives ~0 whatever
+    the PNG's size, which depends on how much overlaps."""
+    import collections
+    from PySide import QtGui
+    image = QtGui.QImage(path)
+    count = 0
+    for y in range(0, image.height(), step):
+        row = [image.pixel(x, y) for x in range(0, image.width(), step)]
+        background = collections.Counter(row).most_common(1)[0][0] if row else None
+        count += sum(1 for p in row if p != background)
+    return count
+
+
 def shot(name):
     os.makedirs(OUT, exist_ok=True)
     Gui.getMainWindow().grab().save(os.path.join(OUT, name))
