@@ -3,6 +3,7 @@
 # in a chroot, built on first use (debootstrap, a few minutes; needs root and the network).
 #
 #   tools/freecad1_chroot.sh                 build if missing, run tests/freecad
+#   tools/freecad1_chroot.sh --build         build if missing, run nothing
 #   tools/freecad1_chroot.sh tests/freecad/test_feature.py tests/engine/test_cli_fit.py
 #   ELASTICA_CHROOT=/some/dir tools/freecad1_chroot.sh
 #
@@ -15,15 +16,19 @@ dir=${ELASTICA_CHROOT:-/var/tmp/elastica-trixie}
 mirror=${DEBIAN_MIRROR:-http://deb.debian.org/debian}
 [ "$#" -gt 0 ] || set -- tests/freecad
 
-if [ ! -x "$dir/usr/bin/freecadcmd" ]; then
+packages="freecad python3-numpy python3-scipy python3-nlopt python3-pytest python3-pytest-xdist \
+python3-matplotlib python3-mpmath python3-hypothesis python3-distributed python3-dask"
+# a chroot built with another package list gets the missing ones (the list is kept in a stamp)
+if [ ! -x "$dir/usr/bin/freecadcmd" ] || [ "$(cat "$dir/.elastica-packages" 2>/dev/null)" != "$packages" ]; then
     command -v debootstrap >/dev/null 2>&1 || apt-get install -y --no-install-recommends debootstrap
     [ -x "$dir/usr/bin/apt-get" ] || debootstrap --variant=minbase trixie "$dir" "$mirror"
     cp /etc/resolv.conf "$dir/etc/resolv.conf"
     chroot "$dir" sh -c "apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y \
-        --no-install-recommends freecad python3-numpy python3-scipy python3-nlopt python3-pytest \
-        python3-pytest-xdist python3-matplotlib python3-mpmath python3-hypothesis \
-        python3-distributed python3-dask"
+        --no-install-recommends $packages"
+    echo "$packages" > "$dir/.elastica-packages"
 fi
+
+[ "$1" != "--build" ] || exit 0
 
 if ! mountpoint -q "$dir/proc"; then
     if mount --bind /proc "$dir/proc" 2>/dev/null; then

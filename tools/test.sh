@@ -10,6 +10,9 @@ bash tools/setup.sh || exit 1
 export PYTHONDONTWRITEBYTECODE=1
 export QTWEBENGINE_DISABLE_SANDBOX=1
 mkdir -p test-output
+# the FreeCAD 1.0 chroot is built (downloads, unpacking) while the engine tests run
+sh tools/freecad1_chroot.sh --build > test-output/freecad1-build.log 2>&1 &
+build_pid=$!
 
 status=0
 run_pytest() {  # name, pytest arguments...
@@ -33,6 +36,11 @@ run_freecad1() {  # name, pytest arguments... (inside the Debian 13 chroot)
   if [ $rc -eq 5 ]; then echo "$name: pytest collected no tests — failing"; rc=1; fi
   [ $rc -eq 0 ] || { echo "$name: FAILED (exit $rc)"; status=1; }
 }
-run_freecad1 "headless FreeCAD tests under FreeCAD 1.0 (Debian 13 chroot)" tests/freecad
-run_freecad1 "engine tests under FreeCAD 1.0's Python 3.13, numpy 2, scipy 1.15" -n 2 tests/engine
+if wait $build_pid; then
+  run_freecad1 "headless FreeCAD tests under FreeCAD 1.0 (Debian 13 chroot)" tests/freecad
+  run_freecad1 "engine tests under FreeCAD 1.0's Python 3.13, numpy 2, scipy 1.15" -n 2 tests/engine
+else
+  echo "FreeCAD 1.0 chroot: the build FAILED; its log:"; tail -n 40 test-output/freecad1-build.log
+  status=1
+fi
 exit $status
