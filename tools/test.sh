@@ -15,13 +15,16 @@ sh tools/freecad1_chroot.sh --build > test-output/freecad1-build.log 2>&1 &
 build_pid=$!
 
 status=0
+verdict() {  # name, pytest's exit code: a failure or an empty collection (5) fails the run
+  local name=$1 rc=$2
+  if [ "$rc" -eq 5 ]; then echo "$name: pytest collected no tests — failing"; rc=1; fi
+  [ "$rc" -eq 0 ] || { echo "$name: FAILED (exit $rc)"; status=1; }
+}
 run_pytest() {  # name, pytest arguments...
   local name=$1; shift
   echo "=== $name"
   /usr/bin/python3 -m pytest -q -p no:cacheprovider "$@"
-  local rc=$?
-  if [ $rc -eq 5 ]; then echo "$name: pytest collected no tests — failing"; rc=1; fi
-  [ $rc -eq 0 ] || { echo "$name: FAILED (exit $rc)"; status=1; }
+  verdict "$name" $?
 }
 
 run_pytest "engine tests" -n 2 --durations=25 tests/engine   # pytest-xdist: both cores
@@ -32,9 +35,7 @@ run_freecad1() {  # name, pytest arguments... (inside the Debian 13 chroot)
   local name=$1; shift
   echo "=== $name"
   sh tools/freecad1_chroot.sh "$@"
-  local rc=$?
-  if [ $rc -eq 5 ]; then echo "$name: pytest collected no tests — failing"; rc=1; fi
-  [ $rc -eq 0 ] || { echo "$name: FAILED (exit $rc)"; status=1; }
+  verdict "$name" $?
 }
 if wait $build_pid; then
   run_freecad1 "headless FreeCAD tests under FreeCAD 1.0 (Debian 13 chroot)" tests/freecad

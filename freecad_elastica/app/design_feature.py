@@ -9,7 +9,7 @@ are 0, the Shape is empty and execute raises (FreeCAD marks the object Invalid).
 
 import Part
 
-from . import design_curve, geometry_out, sketch_follow
+from . import design_curve, sketch_follow
 from .feature_properties import add_missing_properties
 from .errors import FitInputError, RecomputeError, StatelessProxy
 
@@ -100,8 +100,7 @@ class ElasticaDesign(StatelessProxy):
         except ValueError as exc:  # FitInputError and the engine's ElasticaError
             self.fail(obj, str(exc))
             return
-        sketch_follow.refresh(obj, design, lambda s: geometry_out.fill_sketch(
-            s, design.local_geometries(), design.options["construction"]))
+        sketch_follow.refresh(obj, design)
         self.design = design
         obj.Shape = design.global_shape()
         obj.Placement = design.placement

@@ -27,8 +27,7 @@ interpolating its vertices (piecewise_discrete).
 
 import Part
 
-from . import edges_in, fitting, geometry_out, piecewise_fit, piecewise_mode, property_layout, \
-    sketch_follow
+from . import edges_in, fitting, piecewise_fit, piecewise_mode, property_layout, sketch_follow
 from .errors import RecomputeError, StatelessProxy
 
 MODES = ("single", "piecewise")
@@ -261,8 +260,7 @@ class ElasticaFit(StatelessProxy):
             self.fail(obj, str(exc))
             return
         self.cache = (key, fit)
-        sketch_follow.refresh(obj, fit, lambda s: geometry_out.fill_sketch(
-            s, fit.local_geometries(), fit.options["construction"]))
+        sketch_follow.refresh(obj, fit)
         self.fit = fit
         shape = fit.bspline.toShape()
         shape.Placement = fit.placement

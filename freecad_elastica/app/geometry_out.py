@@ -144,7 +144,7 @@ def write_sketch(doc, placement, geometries, construction=False, name="ElasticaS
 
 def fill_sketch(sketch, geometries, construction=False):
     """Add ``geometries`` to ``sketch``, consecutive line segments tied by coincidences."""
-    import Sketcher  # noqa: F401
+    import Sketcher
     first = sketch.GeometryCount
     sketch.addGeometry(list(geometries), bool(construction))
     constraints = []

@@ -11,6 +11,8 @@ does not touch them.  Clearing the link (property editor) keeps the sketch as
 it is from then on: the sketch is the designer's again.
 """
 
+from . import geometry_out
+
 PROPERTY = "FollowsFit"
 TOOLTIP = ("The Elastica feature whose curve this sketch shows: its geometry is rewritten "
            "whenever that feature fits anew. Clear it to keep the sketch as it is.")
@@ -33,14 +35,19 @@ def followers(feature):
     return out
 
 
-def refresh(feature, result, fill):
+def refresh(feature, result, fill=None):
     """After ``feature`` computed ``result`` (a fit or design with a ``placement``):
     unless its followers already show that result, empty each and ``fill(sketch)``
-    it with the new geometry and constraints."""
+    it with the new geometry and constraints (default: ``result.local_geometries()``,
+    as the single fit and the design write their sketches)."""
     proxy = feature.Proxy
     if getattr(proxy, "followed", None) is result:
         return
     proxy.followed = result      # not saved: after a reopen the first recompute rewrites
+    if fill is None:
+        def fill(sketch):
+            geometry_out.fill_sketch(sketch, result.local_geometries(),
+                                     result.options["construction"])
     for sketch in followers(feature):
         sketch.deleteAllGeometry()
         fill(sketch)
