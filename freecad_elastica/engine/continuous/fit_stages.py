@@ -34,6 +34,12 @@ FOOT_EVAL = 40
 #: the geometric LM stops when a step promises or gains less than this fraction of F:
 #: SLSQP's finish then confirms the point to the same relative gain (fit_foot.CONFIRM_GAIN)
 GEOMETRIC_FTOL = 1e-8
+#: SLSQP evaluations of the finish: the cold pipeline's (and the piecewise span verdicts')
+#: and the warm refit's, whose start is the LM point of a nearby fit and which SLSQP
+#: confirms in one trial step.  (Two everywhere changed span verdicts of the piecewise
+#: search enough to lose the G2 stadium of tests/engine/test_piecewise_closed.py.)
+FINISH_EVAL = 3
+WARM_FINISH_EVAL = 2
 #: evaluation budget of each fallback polish run
 POLISH_EVAL = 400
 #: the reduced stage stops when a step gains less than this fraction of F (the
@@ -61,7 +67,9 @@ class NormalizedProblem:
         self.tangents, self.mode = tangents, mode
         self.evaluations = 0
         if warm_turning is not None:      # a warm refit: chord geometry, the start's turns
-            self.set_geometry(chord_geometry(self.P, warm_turning))
+            # (the end tangents only where a tangent is held or given)
+            self.set_geometry(chord_geometry(self.P, warm_turning,
+                                             "tangents" in mode or tangents is not None))
         elif geometry is None:
             self.set_geometry(estimate_geometry(self.P))
         elif hasattr(geometry, "weights"):
@@ -270,11 +278,12 @@ def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL, best_f=np.inf):
     return lm, fp
 
 
-def finish(problem, lm, fp, *, max_eval=FOOT_EVAL, polish=True):
-    """NLopt SLSQP from the LM answer (the reported fit), the polish where LM stalled
-    (unless ``polish`` is false): (SLSQP outcome, FootProblem, Elastica, LM outcome) or None."""
+def finish(problem, lm, fp, *, max_eval=FOOT_EVAL, polish=True, confirm_eval=FINISH_EVAL):
+    """NLopt SLSQP from the LM answer (the reported fit; ``confirm_eval`` evaluations),
+    the polish where LM stalled (unless ``polish`` is false): (SLSQP outcome, FootProblem,
+    Elastica, LM outcome) or None."""
     before = fp.evaluations
-    final = slsqp_finish(fp, lm.x)
+    final = slsqp_finish(fp, lm.x, max_eval=confirm_eval)
     problem.evaluations += fp.evaluations - before
     if final is None:
         return None
@@ -288,10 +297,12 @@ def finish(problem, lm, fp, *, max_eval=FOOT_EVAL, polish=True):
     return final, fp, curve, lm
 
 
-def geometric_solve(problem, fp, p, *, max_eval=FOOT_EVAL, polish=True):
+def geometric_solve(problem, fp, p, *, max_eval=FOOT_EVAL, polish=True,
+                    confirm_eval=FINISH_EVAL):
     """:func:`geometric_lm` then :func:`finish`."""
     done = geometric_lm(problem, fp, p, max_eval=max_eval)
-    return None if done is None else finish(problem, *done, max_eval=max_eval, polish=polish)
+    return None if done is None else finish(problem, *done, max_eval=max_eval, polish=polish,
+                                            confirm_eval=confirm_eval)
 
 
 def _polished(problem, final, fp, curve, lm, max_eval):
