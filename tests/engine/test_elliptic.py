@@ -288,28 +288,3 @@ def test_k_derivatives_at_the_scheme_switches(k):
         # E_k against differences of E itself (E is checked against quadrature above)
         fd = (elliptic.ellip_e(us, kk + h) - elliptic.ellip_e(us, kk - h)) / (2 * h)
         assert np.all(np.abs(ev.e_k - fd) < 1e-7 * (1 + np.abs(fd))), kk
-
-
-@pytest.mark.parametrize("k", [0.05, 0.3, 0.69, 0.72, 0.95, 1.0 - 1e-9, 1.0, 1.0 + 1e-9, 1.2,
-                               1.5, 4.0])
-def test_few_arguments_in_floats_match_mpmath_and_the_array_path(k):
-    """Up to ``SMALL`` arguments go through the chain as Python floats; the values and
-    k-derivatives agree with mpmath and with the array path, across every reduction."""
-    u = np.array([-7.3, 0.4, 2.9, 41.0])
-    assert len(u) <= elliptic.SMALL
-    padded = np.concatenate([u, np.linspace(0.1, 0.9, 7)])   # takes the array path
-    for n in range(1, len(u) + 1):
-        small = elliptic.evaluate(u[:n], k, want_dk=True)
-        big = elliptic.evaluate(padded, k, want_dk=True)
-        for name in ("sn", "cn", "dn", "e", "turns", "sn_k", "cn_k", "dn_k", "e_k"):
-            a, b = getattr(small, name), getattr(big, name)[:n]
-            assert a.shape == (n,)
-            np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-13, err_msg=name)
-    sn, cn, dn = (float(v) for v in elliptic.jacobi(np.array([0.4]), k))
-    if k <= 1.0:
-        ref = [float(mp.ellipfun(f, 0.4, m=k * k)) for f in ("sn", "cn", "dn")]
-    else:           # Appendix A: sn(u,k) = sn(ku,1/k)/k, cn = dn(ku,1/k), dn = cn(ku,1/k)
-        m = 1.0 / (k * k)
-        ref = [float(mp.ellipfun("sn", 0.4 * k, m=m)) / k, float(mp.ellipfun("dn", 0.4 * k, m=m)),
-               float(mp.ellipfun("cn", 0.4 * k, m=m))]
-    np.testing.assert_allclose([sn, cn, dn], ref, rtol=0, atol=3e-15)

@@ -79,7 +79,7 @@ def _check_modulus(k):
 
 def _parity(j):
     """(-1)**j for integer-valued floats (exact; cheaper than np.mod)."""
-    odd = j - 2.0 * (math.floor(0.5 * j) if isinstance(j, float) else np.floor(0.5 * j))
+    odd = j - 2.0 * np.floor(0.5 * j)          # 0 or 1
     return 1.0 - (odd + odd)
 
 
@@ -172,11 +172,7 @@ def _reduced(u, k, want_dk, periods, above, chain=None):
     u also moves the reduced argument: ∂x/∂k = -j·∂period/∂k.
     """
     period, e_period, dperiod, de_period = periods
-    if isinstance(u, float):              # one argument (see :func:`_evaluate_small`)
-        ratio = u / period if period > 0.0 else 0.0
-        j = float(round(ratio)) if math.isfinite(ratio) else 0.0
-        shifted = j != 0.0
-    elif isinstance(period, float):       # one k: no division by a zero period
+    if isinstance(period, float):         # one k: no division by a zero period
         j = np.rint(u / period) if period > 0.0 else None
         shifted = j is not None and j.any()
     else:
@@ -190,7 +186,7 @@ def _reduced(u, k, want_dk, periods, above, chain=None):
     else:
         s, c, d, e, ds, dc, dd, de = _split(k, _core, x, want_dk)
     if not shifted:
-        turns = j if j is not None else np.zeros(u.shape)
+        turns = np.zeros(u.shape) if j is None else j
         return s, c, d, e, turns, ds, dc, dd, de
     sig = _parity(j)
     e_total = e + j * e_period
@@ -301,18 +297,6 @@ def _evaluate_scalar(u, k, want_dk):
     return parts[:5] + (ds, dc, dd, de)
 
 
-#: up to this many arguments with one k are evaluated one by one in Python floats
-#: (a fit's midpoint chart, end points and tangents: numpy's fixed cost per operation
-#: makes a one-element array ~10x dearer than a float)
-SMALL = 4
-
-
-def _evaluate_small(uu, k, want_dk):
-    """:func:`_evaluate_scalar` of each of a few arguments, as floats; arrays out."""
-    rows = [_evaluate_scalar(x, k, want_dk) for x in uu.tolist()]
-    return [None if col[0] is None else np.array(col) for col in zip(*rows)]
-
-
 def _at_zero(uu, want_dk):
     """k = 0 exactly: sin, cos, 1, u; every k-derivative vanishes there."""
     zero = np.zeros(uu.shape) if want_dk else None
@@ -338,12 +322,7 @@ def evaluate(u, k, want_dk=False):
         if not (math.isfinite(kf) and kf >= 0.0):
             _check_modulus(k)              # raises with the right message
         uu = u.reshape(1) if u.ndim == 0 else u
-        if kf == 0.0:
-            parts = _at_zero(uu, want_dk)
-        elif uu.size <= SMALL:
-            parts = _evaluate_small(uu, kf, want_dk)
-        else:
-            parts = _evaluate_scalar(uu, kf, want_dk)
+        parts = _at_zero(uu, want_dk) if kf == 0.0 else _evaluate_scalar(uu, kf, want_dk)
         if u.ndim == 0:
             parts = [None if p is None else p.reshape(()) for p in parts]
         return Evaluation(*parts)

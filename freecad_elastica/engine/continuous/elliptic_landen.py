@@ -95,16 +95,13 @@ def _near_zero(y, k, dk, dlog, want_dk):
     dn = 1 - (k²/2) sin²y, E = y - (k²/2)(y - sin y cos y).  ``dk`` is
     ∂k/∂k₀ of the original modulus and ``dlog`` = ∂ log(y/x)/∂k₀.
     """
-    if isinstance(y, float):          # one argument (see climb): math, not numpy
-        sy, cy, one = math.sin(y), math.cos(y), 1.0
-    else:
-        sy, cy, one = np.sin(y), np.cos(y), _ONE
+    sy, cy = np.sin(y), np.cos(y)
     h = 0.25 * k * k
     w = y - sy * cy
     hw = h * w
     s = sy - hw * cy
     c = cy + hw * sy
-    d = one - (2.0 * h) * (sy * sy)
+    d = _ONE - (2.0 * h) * (sy * sy)
     e = y - (hw + hw)
     if not want_dk:
         return s, c, d, e, None, None, None
@@ -125,14 +122,11 @@ def _near_one(y, p, dp, dlog, want_dk):
     E = tanh y + (m₁/4)(y(1 + tanh²y) - tanh y).  On the reduced range
     e^{2|y|} <= 4/|p|, so the neglected terms are O(p²) relative.
     """
-    if isinstance(y, float):          # one argument (see climb): math, not numpy
-        t, z = math.tanh(y), math.exp(-abs(y))
-        h = max(2.0 * z / (1.0 + z * z), 1e-200)
-    else:
-        t, z = np.tanh(y), np.exp(-np.abs(y))
-        # sech without overflow; kept above 1e-200 so that c/d stays 1 where it
-        # would underflow (only at k = 1 itself, which has no period reduction)
-        h = np.maximum(2.0 * z / (1.0 + z * z), 1e-200)
+    t = np.tanh(y)
+    z = np.exp(-np.abs(y))
+    # sech without overflow; kept above 1e-200 so that c/d stays 1 where it
+    # would underflow (only at k = 1 itself, which has no period reduction)
+    h = np.maximum(2.0 * z / (1.0 + z * z), 1e-200)
     q = 0.25 * p * p
     # (A -/+ y)·tanh·sech = tanh²/sech -/+ y tanh sech; tiny where sech underflows
     big = t * t / h
@@ -198,30 +192,20 @@ def ascend_chain(k):
     return _finish_chain(False, levels, p, dp, scale, dlog)
 
 
-def _float_reciprocal(v):
-    return 1.0 / v
-
-
 def climb(x, chain, want_dk=False):
     """sn, cn, dn, E (and ∂/∂k of the first three) at x through ``chain``.
 
     The descending or ascending formulas of the module docstring, applied
     from the bottom of the chain up; the scalar factors of each level were
-    formed once by :func:`descend_chain` / :func:`ascend_chain`.  ``x`` is an
-    array, or one Python float: a single argument costs ~10x less in ``math``
-    than as a one-element array (numpy's fixed cost per operation dominates).
+    formed once by :func:`descend_chain` / :func:`ascend_chain`.
     """
-    if isinstance(x, float):
-        one, recip = 1.0, _float_reciprocal
-    else:
-        one, recip = _ONE, np.reciprocal       # 2x cheaper than 1.0 / array
     y = chain.scale * x
     if chain.descending:
         s, c, d, e, ds, dc, dd = _near_zero(y, chain.k_n, chain.dk_n, chain.dlog, want_dk)
         e = e + chain.e_x * x
         for q, dq, one_q, two_ip, _, e_fac, two_q in chain.levels:
             s2 = s * s
-            w = recip(q * s2 + one)
+            w = np.reciprocal(q * s2 + _ONE)
             sw = s * w
             cd = c * d
             cn = cd * w
@@ -232,12 +216,12 @@ def climb(x, chain, want_dk=False):
                 ds = dq * sw + one_q * (ds * w - s * mdw)
                 dc = (dc * d + c * dd) * w - cd * mdw
                 dd = -2.0 * mdw
-            s, c, d = one_q * sw, cn, (w + w) - one
+            s, c, d = one_q * sw, cn, (w + w) - _ONE
         return s, c, d, e, ds, dc, dd
     s, c, d, e, ds, dc, dd = _near_one(y, chain.k_n, chain.dk_n, chain.dlog, want_dk)
     e = e + chain.e_x * x
     for q, dq, one_q, two_ip, _, e_fac, i_plus, i_minus in chain.levels:
-        inv_d = recip(d)                     # one division per level
+        inv_d = np.reciprocal(d)             # one division per level
         r = s * c * inv_d
         g = q * inv_d
         cn = (d - g) * i_minus
