@@ -362,9 +362,7 @@ class ChordGeometry:
     each from the same local quintic of half-window ``MIN_HALF`` that
     :func:`estimate_geometry` fits there on clean samples (so on clean input
     both give the same end tangents); the number of whole turns between them
-    is taken from ``turning``, the turning of the curve being refitted.  A fit
-    that holds no tangent asks for none (``end_tangents=False``): ``theta`` is
-    then NaN, so that a use of it shows.
+    is taken from ``turning``, the turning of the curve being refitted.
     """
 
     s: np.ndarray
@@ -376,7 +374,7 @@ class ChordGeometry:
         return float(self.s[-1])
 
 
-def chord_geometry(points, turning, end_tangents=True):
+def chord_geometry(points, turning):
     """:class:`ChordGeometry` of a clean sample (O(n), a few dozen numpy calls)."""
     xy = np.asarray(points, dtype=float)
     s = chord_arclength(xy)
@@ -384,8 +382,6 @@ def chord_geometry(points, turning, end_tangents=True):
     if len(xy) < w:
         raise ElasticaError("at least %d points are needed for a warm refit; got %d"
                             % (w, len(xy)))
-    if not end_tangents:
-        return ChordGeometry(s=s, weights=trapezoid_weights(s), theta=np.full(2, np.nan))
     ends = []
     for part, index in ((xy[:w], 0), (xy[-w:], -1)):
         lv = _level(chord_arclength(part), part, MIN_HALF, noise=0.0)

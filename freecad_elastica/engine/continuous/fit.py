@@ -30,8 +30,8 @@ from .elastica import Elastica
 from .fit_foot import feet
 from .fit_projection import foot_parameters
 from .fit_reduced import wrap_angle
-from .fit_stages import (FINISH_EVAL, K_MAX, WARM_FINISH_EVAL, NormalizedProblem, finish,
-                         geometric_lm, geometric_solve, reduced_solve, to_geometric)
+from .fit_stages import (K_MAX, NormalizedProblem, finish, geometric_lm, geometric_solve,
+                         reduced_solve, to_geometric)
 from .fit_starts import shape_scan
 from .initializer import initial_guess
 from ..errors import ElasticaError
@@ -237,7 +237,7 @@ def make_problem(pts, mode, tangents=None):
     return problem, guess
 
 
-def _warm(problem, start, max_eval, polish=True, confirm_eval=FINISH_EVAL):
+def _warm(problem, start, max_eval, polish=True):
     """The geometric stage from the given Elastica alone (None when it cannot start)."""
     el = problem.to_normalized(start)
     fp = problem.foot(problem.tau0)
@@ -249,8 +249,7 @@ def _warm(problem, start, max_eval, polish=True, confirm_eval=FINISH_EVAL):
             return None
         # re-cut so that the end samples' foot points are t = 0 and 1 (fit_projection.recut)
         p = np.array([el.k, el.s0 + el.ell * t0, el.ell * (t1 - t0), el.S, el.phi, el.x0, el.y0])
-    return geometric_solve(problem, fp, p, max_eval=max_eval, polish=polish,
-                           confirm_eval=confirm_eval)
+    return geometric_solve(problem, fp, p, max_eval=max_eval, polish=polish)
 
 
 def _check_max_iter(max_iter):
@@ -320,7 +319,7 @@ def _warm_fit(pts, mode, tangents, start, max_eval):
     whole turns counted on ``start``.
     """
     problem = _warm_problem(pts, mode, tangents, start)
-    warm = _warm(problem, start, max_eval, confirm_eval=WARM_FINISH_EVAL)
+    warm = _warm(problem, start, max_eval)
     if warm is None or not (warm[0].converged and warm[0].constraint_violation <= 1e-9):
         return None
     out, fp, curve, lm = warm

@@ -34,12 +34,6 @@ FOOT_EVAL = 40
 #: the geometric LM stops when a step promises or gains less than this fraction of F:
 #: SLSQP's finish then confirms the point to the same relative gain (fit_foot.CONFIRM_GAIN)
 GEOMETRIC_FTOL = 1e-8
-#: SLSQP evaluations of the finish: the cold pipeline's (and the piecewise span verdicts')
-#: and the warm refit's, whose start is the LM point of a nearby fit and which SLSQP
-#: confirms in one trial step.  (Two everywhere changed span verdicts of the piecewise
-#: search enough to lose the G2 stadium of tests/engine/test_piecewise_closed.py.)
-FINISH_EVAL = 3
-WARM_FINISH_EVAL = 2
 #: evaluation budget of each fallback polish run
 POLISH_EVAL = 400
 #: the reduced stage stops when a step gains less than this fraction of F (the
@@ -67,9 +61,7 @@ class NormalizedProblem:
         self.tangents, self.mode = tangents, mode
         self.evaluations = 0
         if warm_turning is not None:      # a warm refit: chord geometry, the start's turns
-            # (the end tangents only where a tangent is held or given)
-            self.set_geometry(chord_geometry(self.P, warm_turning,
-                                             "tangents" in mode or tangents is not None))
+            self.set_geometry(chord_geometry(self.P, warm_turning))
         elif geometry is None:
             self.set_geometry(estimate_geometry(self.P))
         elif hasattr(geometry, "weights"):
@@ -278,12 +270,11 @@ def geometric_lm(problem, fp, p, *, max_eval=FOOT_EVAL, best_f=np.inf):
     return lm, fp
 
 
-def finish(problem, lm, fp, *, max_eval=FOOT_EVAL, polish=True, confirm_eval=FINISH_EVAL):
-    """NLopt SLSQP from the LM answer (the reported fit; ``confirm_eval`` evaluations),
-    the polish where LM stalled (unless ``polish`` is false): (SLSQP outcome, FootProblem,
-    Elastica, LM outcome) or None."""
+def finish(problem, lm, fp, *, max_eval=FOOT_EVAL, polish=True):
+    """NLopt SLSQP from the LM answer (the reported fit), the polish where LM stalled
+    (unless ``polish`` is false): (SLSQP outcome, FootProblem, Elastica, LM outcome) or None."""
     before = fp.evaluations
-    final = slsqp_finish(fp, lm.x, max_eval=confirm_eval)
+    final = slsqp_finish(fp, lm.x)
     problem.evaluations += fp.evaluations - before
     if final is None:
         return None
@@ -297,12 +288,10 @@ def finish(problem, lm, fp, *, max_eval=FOOT_EVAL, polish=True, confirm_eval=FIN
     return final, fp, curve, lm
 
 
-def geometric_solve(problem, fp, p, *, max_eval=FOOT_EVAL, polish=True,
-                    confirm_eval=FINISH_EVAL):
+def geometric_solve(problem, fp, p, *, max_eval=FOOT_EVAL, polish=True):
     """:func:`geometric_lm` then :func:`finish`."""
     done = geometric_lm(problem, fp, p, max_eval=max_eval)
-    return None if done is None else finish(problem, *done, max_eval=max_eval, polish=polish,
-                                            confirm_eval=confirm_eval)
+    return None if done is None else finish(problem, *done, max_eval=max_eval, polish=polish)
 
 
 def _polished(problem, final, fp, curve, lm, max_eval):
