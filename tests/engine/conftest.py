@@ -11,9 +11,9 @@ import collections
 import os
 
 LONGEST_FIRST = (
-    "test_stadium_g2_with_transitions",
     "test_rounded_box_with_straight_edges",
     "test_closed_curve_last_join_as_smooth",
+    "test_stadium_g2_with_transitions",
     "test_unreachable_curvature_limit_names_the_piece",
     "test_an_edit_the_old_joins_cannot_follow_runs_the_search",
     "test_max_length_holds_on_every_piece",

@@ -59,19 +59,3 @@ def test_an_edit_the_old_joins_cannot_follow_runs_the_search():
 def test_a_bad_start_is_refused(start):
     with pytest.raises(ElasticaError, match="start must be"):
         fit_piecewise(fig10_points(200), 1.0, start=start)
-
-
-def test_a_refit_from_the_start_chain_needs_no_piece_estimate(monkeypatch):
-    """The work budget's piece estimate is only made when a search spends from it: the
-    full search asks for it; a chain refitted from its start does not."""
-    from freecad_elastica.engine.piecewise import bounds
-    asked = []
-    real = bounds.expected_pieces
-    monkeypatch.setattr(bounds, "expected_pieces", lambda *a: asked.append(1) or real(*a))
-    pts = fig10_points(200)
-    earlier = fit_piecewise(pts, 3.0, continuity="G1", compare_bisection=False)
-    assert asked
-    asked.clear()
-    res = fit_piecewise(bumped(pts, 0.4, 0.003), 3.0, continuity="G1", start=earlier,
-                        compare_bisection=False)
-    assert res.converged and res.single_fits == 0 and not asked

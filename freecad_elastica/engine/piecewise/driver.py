@@ -74,7 +74,7 @@ from ..guard import public
 from ..inputs import (chord_arclength, clean_points, flag, is_closed, one_of, optional_callable,
                       optional_flag, optional_positive, positive, whole_in)
 from . import blade, bounds, corner_chain, refine, scatter, segmentation, transitions
-from .geometry import local_frames
+from .geometry import local_frame
 from .joint_fit import Ends
 from .result import assemble
 from .warm_chain import start_pieces, warm_chain
@@ -252,8 +252,7 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     bounds.check_max_length(P[work], tol_n, closed, limits_n.max_length, scale=L, index=work)
     # one budget for the whole input: the spans between corners share it
     budget = _budget or bounds.Budget(
-        max_segments, lambda: bounds.expected_pieces(P[work], tol_n, closed, limits_n),
-        continuity)
+        max_segments, bounds.expected_pieces(P[work], tol_n, closed, limits_n), continuity)
     if corners is not False and _span_ends is None:
         # after the whole input's refusals: each span is then fitted on its own
         rows = corner_chain.find(points, arr, closed, corners)
@@ -269,8 +268,8 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             return corner_chain.fit(points, arr, rows, closed=closed, fit_span=fit_span,
                                     continuity=continuity, hold_ends=hold_ends,
                                     max_segments=max_segments, tolerance=tol)
-    before = local_frames(P, s, work, closed, side=-1)
-    after = local_frames(P, s, work, closed, side=1)
+    before = np.array([local_frame(P, s, int(i), closed, side=-1) for i in work])
+    after = np.array([local_frame(P, s, int(i), closed, side=1) for i in work])
     angles = (before[:, 0], after[:, 0])
     fitter = segmentation.SpanFitter(P[work], s[work], angles, closed=closed, continuity=continuity,
                                      tolerance=tol_n, margin=1.0,

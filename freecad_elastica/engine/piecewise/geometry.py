@@ -123,47 +123,35 @@ def local_frame(pts, s, i, closed=False, half=4, side=0):
     when the curvature jumps there (a G1 join of two elastica): a centred
     fit across the jump biases the tangent by O(h·Δκ).
     """
-    angle, kappa = local_frames(pts, s, [i], closed, half, side)[0]
-    return float(angle), float(kappa)
-
-
-def local_frames(pts, s, index, closed=False, half=4, side=0):
-    """:func:`local_frame` at every sample of ``index`` at once: (m, 2) of (angle, κ).
-
-    One batched QR least-squares solve of all the windows' cubics (a loop of
-    per-sample ``lstsq`` calls cost every piecewise fit ~40 ms at 300 samples).
-    Near an open end the window is shifted inside the sample; a sample shorter
-    than the window uses all of its points.
-    """
-    index = np.asarray(index, dtype=int)
     n = len(pts)
     width = 2 * half
     offs = {0: np.arange(-half, half + 1), -1: np.arange(-width, 1), 1: np.arange(0, width + 1)}[side]
     if closed:
         # pts[-1] repeats pts[0]; work on the n-1 distinct points cyclically
         m = n - 1
-        j = (index[:, None] + offs[None, :]) % m
-        sj = s[j] - s[index % m][:, None]
-        sj = np.where(offs > 0, np.where(sj < 0, sj + s[-1], sj), np.where(sj > 0, sj - s[-1], sj))
+        L = s[-1]
+        j = (i + offs) % m
+        sj = s[j] - s[i % m]
+        sj = np.where(offs > 0, np.where(sj < 0, sj + L, sj), np.where(sj > 0, sj - L, sj))
+        P = pts[j]
     else:
-        if n < len(offs):
-            j = np.broadcast_to(np.arange(n), (len(index), n))
-        else:
-            j = index[:, None] + offs[None, :]
-            j = j + np.maximum(-j[:, :1], 0)                  # shifted inside at the start ...
-            j = j - np.maximum(j[:, -1:] - (n - 1), 0)        # ... and at the end
-        sj = s[j] - s[index][:, None]
-    P = pts[j]
-    deg = min(3, sj.shape[1] - 1)
-    scale = np.maximum(np.max(np.abs(sj), axis=1), 1e-300)
-    V = (sj / scale[:, None])[:, :, None] ** np.arange(deg + 1)
-    Q, R = np.linalg.qr(V)
-    coef = np.linalg.solve(R, np.swapaxes(Q, 1, 2) @ P)      # (m, deg + 1, 2)
-    d1 = coef[:, 1] / scale[:, None]
-    d2 = (2.0 * coef[:, 2] / (scale * scale)[:, None]) if deg >= 2 else np.zeros_like(d1)
-    angle = np.arctan2(d1[:, 1], d1[:, 0])
-    kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.maximum(np.hypot(*d1.T) ** 3, 1e-300)
-    return np.column_stack([angle, kappa])
+        idx = i + offs
+        if idx[0] < 0:
+            idx = idx - idx[0]
+        if idx[-1] > n - 1:
+            idx = idx - (idx[-1] - (n - 1))
+        idx = idx[(idx >= 0) & (idx < n)]
+        sj = s[idx] - s[i]
+        P = pts[idx]
+    deg = min(3, len(sj) - 1)
+    scale = max(np.max(np.abs(sj)), 1e-300)
+    V = np.vander(sj / scale, deg + 1, increasing=True)
+    coef, *_ = np.linalg.lstsq(V, P, rcond=None)
+    d1 = coef[1] / scale
+    d2 = 2.0 * coef[2] / scale ** 2 if deg >= 2 else np.zeros(2)
+    angle = float(np.arctan2(d1[1], d1[0]))
+    kappa = float((d1[0] * d2[1] - d1[1] * d2[0]) / max(np.hypot(*d1) ** 3, 1e-300))
+    return angle, kappa
 
 
 def wrap_angle(a):
