@@ -17,16 +17,15 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-for path in (ROOT, os.environ.get("FREECAD_LIB", "/usr/lib/freecad-python3/lib")):
+for path in (ROOT, os.path.join(ROOT, "bench"), os.environ.get("FREECAD_LIB", "/usr/lib/freecad-python3/lib")):
     if path not in sys.path:
         sys.path.append(path)
 
-import numpy as np  # noqa: E402
 import FreeCAD as App  # noqa: E402
 import Part  # noqa: E402
 
 import freecad_elastica  # noqa: E402
-from freecad_elastica.engine import Elastica  # noqa: E402
+from fit_bench import model_eval_time  # noqa: E402
 
 CASES = [("piecewise", dict(mode="piecewise", tolerance=0.5, continuity="G1", samples=200)),
          ("single", dict(tolerance=1e-3, samples=200))]
@@ -53,18 +52,6 @@ def cpu(call):
     return out, time.process_time() - t0
 
 
-def unit():
-    p = np.array([0.8, 0.3, 1.5, 1.0, 0.2, 0.0, 0.0])
-    t = np.linspace(0, 1, 200)
-    times = []
-    for _ in range(200):
-        p[0] *= 1 + 1e-9
-        t0 = time.process_time()
-        Elastica(*p).points(t)
-        times.append(time.process_time() - t0)
-    return float(np.median(times))
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--move", type=float, default=0.005)
@@ -87,7 +74,7 @@ def main(argv=None):
         sk2, _ = wavy_sketch(doc, "Moved", move)
         feat2, moved_cold = cpu(lambda: freecad_elastica.make_fit(sk2, **opts))
         pieces_moved = feat2.Pieces if label == "piecewise" else 1
-        u = unit()
+        u = model_eval_time(200, fresh=True)
         print("| %s | %d / %d / %d | %s | %.2f | %.3f | %.2f | %.3f | %.0f |"
               % (label, pieces_cold, pieces_warm, pieces_moved, status, cold, warm, moved_cold,
                  warm / moved_cold, warm / u))

@@ -13,25 +13,14 @@ import os
 import sys
 import time
 
-import numpy as np
-
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-from freecad_elastica.engine import Elastica, fit_piecewise  # noqa: E402
+from freecad_elastica.engine import fit_piecewise  # noqa: E402
 from freecad_elastica.engine.examples_piecewise import stadium_points  # noqa: E402
 from freecad_elastica.engine.piecewise import solver  # noqa: E402
 
-
-def unit(n=400):
-    p = np.array([0.8, 0.3, 1.5, 1.0, 0.2, 0.0, 0.0])
-    t = np.linspace(0, 1, n)
-    times = []
-    for _ in range(200):
-        p[0] *= 1 + 1e-9
-        t0 = time.process_time()
-        Elastica(*p).points(t)
-        times.append(time.process_time() - t0)
-    return float(np.median(times))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fit_bench import model_eval_time  # noqa: E402
 
 
 def main():
@@ -46,8 +35,9 @@ def main():
         res = fit_piecewise(pts, 0.1, continuity="G2")
         cpu = time.process_time() - t0
         rows.append(cpu)
+        unit = model_eval_time(400, fresh=True)
         print("| %s | %d | %s | %.6f | %.1f | %.0f |" % (label, len(res.segments), res.converged,
-                                                       res.max_distance, cpu, cpu / unit()))
+                                                       res.max_distance, cpu, cpu / unit))
     solver.MAX_REJECTED = kept
     print("\nnow / before CPU: %.2f" % (rows[0] / rows[1]))
 
