@@ -81,14 +81,26 @@ class Budget:
     """Counts the search's fits and stops it (``OutOfWork``) when one kind is spent."""
 
     def __init__(self, max_segments, expected_pieces=None, continuity="G1"):
+        """``expected_pieces``: a count, None, or a callable giving either, asked at the
+        first fit that spends (a chain refitted from its start never spends, and the
+        estimate costs ~14 ms at 300 samples)."""
         self.max_segments = int(max_segments)
         m = max(self.max_segments, LEAST_SEGMENTS)
         self.limit = {"span": SPAN_FITS * m, "cold": COLD_FITS * m, "chain": CHAIN_FITS * m}
         self.used = dict.fromkeys(self.limit, 0)
-        pieces = self.max_segments if expected_pieces is None else \
-            min(self.max_segments, max(int(expected_pieces), LEAST_PIECES))
-        self.work_limit = WORK_PER_PIECE * pieces * (G2_WORK if continuity == "G2" else 1.0)
+        self._expected, self._continuity, self._work_limit = expected_pieces, continuity, None
         self.work_start = work_meter.done()
+
+    @property
+    def work_limit(self):
+        """``work_meter`` units the search may spend: ``WORK_PER_PIECE`` per expected piece."""
+        if self._work_limit is None:
+            expected = self._expected() if callable(self._expected) else self._expected
+            pieces = self.max_segments if expected is None else \
+                min(self.max_segments, max(int(expected), LEAST_PIECES))
+            self._work_limit = WORK_PER_PIECE * pieces * (G2_WORK if self._continuity == "G2"
+                                                          else 1.0)
+        return self._work_limit
 
     @property
     def work(self):

@@ -252,7 +252,8 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
     bounds.check_max_length(P[work], tol_n, closed, limits_n.max_length, scale=L, index=work)
     # one budget for the whole input: the spans between corners share it
     budget = _budget or bounds.Budget(
-        max_segments, bounds.expected_pieces(P[work], tol_n, closed, limits_n), continuity)
+        max_segments, lambda: bounds.expected_pieces(P[work], tol_n, closed, limits_n),
+        continuity)
     if corners is not False and _span_ends is None:
         # after the whole input's refusals: each span is then fitted on its own
         rows = corner_chain.find(points, arr, closed, corners)
@@ -268,14 +269,6 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
             return corner_chain.fit(points, arr, rows, closed=closed, fit_span=fit_span,
                                     continuity=continuity, hold_ends=hold_ends,
                                     max_segments=max_segments, tolerance=tol)
-    before = np.array([local_frame(P, s, int(i), closed, side=-1) for i in work])
-    after = np.array([local_frame(P, s, int(i), closed, side=1) for i in work])
-    angles = (before[:, 0], after[:, 0])
-    fitter = segmentation.SpanFitter(P[work], s[work], angles, closed=closed, continuity=continuity,
-                                     tolerance=tol_n, margin=1.0,
-                                     limits=limits_n, single_fit=single_fit)
-    fitter.jumps = np.abs(after[:, 1] - before[:, 1])
-    fitter.budget = budget
     last = len(work) - 1
 
     ends = Ends()
@@ -286,10 +279,13 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
         # a span's end at a corner holds its point only (a G0 join, ``corner_chain``)
         point = [kind == "corner" or hold_ends for kind in kinds]
         angle = [kind == "end" and hold_ends and continuity != "G0" for kind in kinds]
+        # the first sample's frame after it, the last one's before it (as the search's)
         ends = Ends(P[0].copy() if point[0] else None,
-                    float(angles[1][0]) if angle[0] else None,
+                    float(local_frame(P, s, int(work[0]), closed, side=1)[0])
+                    if angle[0] else None,
                     P[-1].copy() if point[1] else None,
-                    float(angles[0][-1]) if angle[1] else None)
+                    float(local_frame(P, s, int(work[-1]), closed, side=-1)[0])
+                    if angle[1] else None)
     task = refine.Task(data_pts=P[:-1] if closed else P, work=work, closed=closed,
                        continuity=continuity, ends=ends, limits=limits_n, tol=tol_n,
                        budget=budget)
@@ -311,6 +307,16 @@ def fit_piecewise(points, tolerance, *, continuity="G1", model="continuous", max
         if _warm_only:
             return None
 
+    # the tangents and curvatures of every working sample, only for the search (~60 ms at
+    # 300 samples: a chain refitted from its start needs none)
+    before = np.array([local_frame(P, s, int(i), closed, side=-1) for i in work])
+    after = np.array([local_frame(P, s, int(i), closed, side=1) for i in work])
+    angles = (before[:, 0], after[:, 0])
+    fitter = segmentation.SpanFitter(P[work], s[work], angles, closed=closed, continuity=continuity,
+                                     tolerance=tol_n, margin=1.0,
+                                     limits=limits_n, single_fit=single_fit)
+    fitter.jumps = np.abs(after[:, 1] - before[:, 1])
+    fitter.budget = budget
     try:
         progress = _search(task, fitter, s[work], last, max_segments=max_segments,
                            compare_bisection=compare_bisection)
