@@ -8,9 +8,10 @@ makes no span fit at all (``single_fits`` 0: no segmentation search).  An
 edit the old joins cannot follow falls back to the full search.
 """
 
+import numpy as np
 import pytest
 
-from freecad_elastica.engine import ElasticaError
+from freecad_elastica.engine import Elastica, ElasticaError
 from freecad_elastica.engine.examples_piecewise import bumped, closed_points, fig10_points
 from freecad_elastica.engine.piecewise import fit_piecewise
 
@@ -59,3 +60,28 @@ def test_an_edit_the_old_joins_cannot_follow_runs_the_search():
 def test_a_bad_start_is_refused(start):
     with pytest.raises(ElasticaError, match="start must be"):
         fit_piecewise(fig10_points(200), 1.0, start=start)
+
+
+def test_a_refit_from_the_start_chain_computes_no_search_inputs(monkeypatch):
+    # the per-sample frames (600 local cubic fits) and the budget's piece estimate feed
+    # only the search: a chain refitted from its start asks for the two end frames alone
+    # (its held end tangents) and never for the estimate; a cold run asks for both
+    from freecad_elastica.engine.piecewise import bounds, driver
+
+    e = Elastica(0.7, 0.3, 1.1, 40.0, 0.2, 0.0, 0.0)
+    pts = e.points(np.linspace(0.0, 1.0, 300))
+    tol = 1e-3 * e.length
+    frames, estimates = [], []
+    real_frame, real_estimate = driver.local_frame, bounds.expected_pieces
+    monkeypatch.setattr(driver, "local_frame",
+                        lambda *a, **k: frames.append(a[2]) or real_frame(*a, **k))
+    monkeypatch.setattr(bounds, "expected_pieces",
+                        lambda *a, **k: estimates.append(1) or real_estimate(*a, **k))
+    earlier = fit_piecewise(pts, tol, continuity="G1")
+    assert len(frames) >= 2 * len(pts) - 2 and len(estimates) == 1
+    frames.clear(), estimates.clear()
+    moved = bumped(pts, 0.5, 2e-4)
+    res = fit_piecewise(moved, tol, continuity="G1", start=earlier)
+    assert res.single_fits == 0 and res.message.startswith("refitted from the start chain")
+    assert frames == [0, len(pts) - 1] and estimates == []
+    assert_within([s.elastica for s in res.segments], moved, tol)
