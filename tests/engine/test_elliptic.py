@@ -288,3 +288,31 @@ def test_k_derivatives_at_the_scheme_switches(k):
         # E_k against differences of E itself (E is checked against quadrature above)
         fd = (elliptic.ellip_e(us, kk + h) - elliptic.ellip_e(us, kk - h)) / (2 * h)
         assert np.all(np.abs(ev.e_k - fd) < 1e-7 * (1 + np.abs(fd))), kk
+
+
+@pytest.mark.parametrize("k", [0.05, 0.1, 0.3, 0.69, 0.72, 0.9, 0.95, 1.0 - 1e-9, 1.0, 1.0 + 1e-9,
+                               1.1, 1.2, 1.5, 4.0])
+def test_one_argument_in_floats_is_the_array_path_bit_for_bit(k):
+    """One argument goes through the chain as Python floats (``_evaluate_one``); its
+    values and k-derivatives are those of the array path on a one-element array to the
+    last bit (signed zeros included), across every reduction, and agree with mpmath."""
+    us = [-77.3, -7.3, -0.3, -0.0, 0.0, 1e-300, 0.4, 2.9, 41.0, 1e4]
+    for x in us:
+        for want in (False, True):
+            one = elliptic.evaluate(np.array([x]), k, want_dk=want)
+            ref = elliptic._evaluate_scalar(np.array([x]), k, want)
+            for name, a, b in zip(elliptic.Evaluation._fields, one, ref):
+                if b is None:
+                    assert a is None, name
+                    continue
+                assert a.shape == (1,) and np.asarray(b).shape == (1,), name
+                assert a.view(np.int64)[0] == np.asarray(b, dtype=float).view(np.int64)[0], \
+                    (name, x, a, b)
+    sn, cn, dn = (float(v) for v in elliptic.jacobi(np.array([0.4]), k))
+    if k <= 1.0:
+        ref = [float(mp.ellipfun(f, 0.4, m=k * k)) for f in ("sn", "cn", "dn")]
+    else:           # Appendix A: sn(u,k) = sn(ku,1/k)/k, cn = dn(ku,1/k), dn = cn(ku,1/k)
+        m = 1.0 / (k * k)
+        ref = [float(mp.ellipfun("sn", 0.4 * k, m=m)) / k, float(mp.ellipfun("dn", 0.4 * k, m=m)),
+               float(mp.ellipfun("cn", 0.4 * k, m=m))]
+    np.testing.assert_allclose([sn, cn, dn], ref, rtol=0, atol=3e-15)

@@ -79,7 +79,10 @@ def _check_modulus(k):
 
 def _parity(j):
     """(-1)**j for integer-valued floats (exact; cheaper than np.mod)."""
-    odd = j - 2.0 * np.floor(0.5 * j)          # 0 or 1
+    if isinstance(j, float):
+        odd = j - 2.0 * math.floor(0.5 * j) if math.isfinite(j) else math.nan
+    else:
+        odd = j - 2.0 * np.floor(0.5 * j)      # 0 or 1
     return 1.0 - (odd + odd)
 
 
@@ -172,7 +175,12 @@ def _reduced(u, k, want_dk, periods, above, chain=None):
     u also moves the reduced argument: ∂x/∂k = -j·∂period/∂k.
     """
     period, e_period, dperiod, de_period = periods
-    if isinstance(period, float):         # one k: no division by a zero period
+    if isinstance(u, float):              # one argument (see :func:`_evaluate_one`)
+        ratio = u / period if period > 0.0 else 0.0
+        # np.rint's value, signed zero included: round() is also half to even
+        j = math.copysign(float(round(ratio)), ratio) if math.isfinite(ratio) else ratio
+        shifted = j != 0.0
+    elif isinstance(period, float):       # one k: no division by a zero period
         j = np.rint(u / period) if period > 0.0 else None
         shifted = j is not None and j.any()
     else:
@@ -186,7 +194,7 @@ def _reduced(u, k, want_dk, periods, above, chain=None):
     else:
         s, c, d, e, ds, dc, dd, de = _split(k, _core, x, want_dk)
     if not shifted:
-        turns = np.zeros(u.shape) if j is None else j
+        turns = j if j is not None else np.zeros(u.shape)
         return s, c, d, e, turns, ds, dc, dd, de
     sig = _parity(j)
     e_total = e + j * e_period
@@ -297,6 +305,16 @@ def _evaluate_scalar(u, k, want_dk):
     return parts[:5] + (ds, dc, dd, de)
 
 
+def _evaluate_one(x, k, want_dk):
+    """:func:`_evaluate_scalar` of one argument ``x`` as Python floats; 1-element arrays out.
+
+    A fit's end points, tangents and midpoint charts are one argument at a time, where
+    numpy's fixed cost per operation makes a one-element array ~5x dearer than floats;
+    the values are bit for bit the array path's (see ``elliptic_landen.climb``).
+    """
+    return [None if v is None else np.array([v]) for v in _evaluate_scalar(x, k, want_dk)]
+
+
 def _at_zero(uu, want_dk):
     """k = 0 exactly: sin, cos, 1, u; every k-derivative vanishes there."""
     zero = np.zeros(uu.shape) if want_dk else None
@@ -322,7 +340,12 @@ def evaluate(u, k, want_dk=False):
         if not (math.isfinite(kf) and kf >= 0.0):
             _check_modulus(k)              # raises with the right message
         uu = u.reshape(1) if u.ndim == 0 else u
-        parts = _at_zero(uu, want_dk) if kf == 0.0 else _evaluate_scalar(uu, kf, want_dk)
+        if kf == 0.0:
+            parts = _at_zero(uu, want_dk)
+        elif uu.size == 1:
+            parts = _evaluate_one(float(uu[0]), kf, want_dk)
+        else:
+            parts = _evaluate_scalar(uu, kf, want_dk)
         if u.ndim == 0:
             parts = [None if p is None else p.reshape(()) for p in parts]
         return Evaluation(*parts)

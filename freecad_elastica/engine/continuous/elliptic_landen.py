@@ -95,13 +95,17 @@ def _near_zero(y, k, dk, dlog, want_dk):
     dn = 1 - (k²/2) sin²y, E = y - (k²/2)(y - sin y cos y).  ``dk`` is
     ∂k/∂k₀ of the original modulus and ``dlog`` = ∂ log(y/x)/∂k₀.
     """
-    sy, cy = np.sin(y), np.cos(y)
+    if isinstance(y, float):          # one argument (see climb)
+        yy = np.array([y])            # numpy's own sin and cos, as on a 1-element array
+        sy, cy, one = float(np.sin(yy)[0]), float(np.cos(yy)[0]), 1.0
+    else:
+        sy, cy, one = np.sin(y), np.cos(y), _ONE
     h = 0.25 * k * k
     w = y - sy * cy
     hw = h * w
     s = sy - hw * cy
     c = cy + hw * sy
-    d = _ONE - (2.0 * h) * (sy * sy)
+    d = one - (2.0 * h) * (sy * sy)
     e = y - (hw + hw)
     if not want_dk:
         return s, c, d, e, None, None, None
@@ -122,11 +126,15 @@ def _near_one(y, p, dp, dlog, want_dk):
     E = tanh y + (m₁/4)(y(1 + tanh²y) - tanh y).  On the reduced range
     e^{2|y|} <= 4/|p|, so the neglected terms are O(p²) relative.
     """
-    t = np.tanh(y)
-    z = np.exp(-np.abs(y))
-    # sech without overflow; kept above 1e-200 so that c/d stays 1 where it
-    # would underflow (only at k = 1 itself, which has no period reduction)
-    h = np.maximum(2.0 * z / (1.0 + z * z), 1e-200)
+    if isinstance(y, float):          # one argument (see climb)
+        t = float(np.tanh(np.array([y]))[0])     # numpy's, as on a 1-element array
+        z = float(np.exp(np.array([-abs(y)]))[0])
+        h = max(2.0 * z / (1.0 + z * z), 1e-200)
+    else:
+        t, z = np.tanh(y), np.exp(-np.abs(y))
+        # sech without overflow; kept above 1e-200 so that c/d stays 1 where it
+        # would underflow (only at k = 1 itself, which has no period reduction)
+        h = np.maximum(2.0 * z / (1.0 + z * z), 1e-200)
     q = 0.25 * p * p
     # (A -/+ y)·tanh·sech = tanh²/sech -/+ y tanh sech; tiny where sech underflows
     big = t * t / h
@@ -192,20 +200,34 @@ def ascend_chain(k):
     return _finish_chain(False, levels, p, dp, scale, dlog)
 
 
+def _float_reciprocal(v):
+    return 1.0 / v
+
+
 def climb(x, chain, want_dk=False):
     """sn, cn, dn, E (and ∂/∂k of the first three) at x through ``chain``.
 
     The descending or ascending formulas of the module docstring, applied
     from the bottom of the chain up; the scalar factors of each level were
-    formed once by :func:`descend_chain` / :func:`ascend_chain`.
+    formed once by :func:`descend_chain` / :func:`ascend_chain`.  ``x`` is an
+    array, or one Python float: a single argument costs ~10x less in floats than
+    as a one-element array (numpy's fixed cost per operation dominates).  The
+    float path takes its sin, cos, tanh and exp from numpy on one-element arrays
+    (not libm's, whose last bits differ, nor numpy's on 0-d inputs, which may take
+    another loop), and the rest is correctly rounded arithmetic: its values are bit
+    for bit those of a one-element array.
     """
+    if isinstance(x, float):
+        one, recip = 1.0, _float_reciprocal
+    else:
+        one, recip = _ONE, np.reciprocal       # 2x cheaper than 1.0 / array
     y = chain.scale * x
     if chain.descending:
         s, c, d, e, ds, dc, dd = _near_zero(y, chain.k_n, chain.dk_n, chain.dlog, want_dk)
         e = e + chain.e_x * x
         for q, dq, one_q, two_ip, _, e_fac, two_q in chain.levels:
             s2 = s * s
-            w = np.reciprocal(q * s2 + _ONE)
+            w = recip(q * s2 + one)
             sw = s * w
             cd = c * d
             cn = cd * w
@@ -216,12 +238,12 @@ def climb(x, chain, want_dk=False):
                 ds = dq * sw + one_q * (ds * w - s * mdw)
                 dc = (dc * d + c * dd) * w - cd * mdw
                 dd = -2.0 * mdw
-            s, c, d = one_q * sw, cn, (w + w) - _ONE
+            s, c, d = one_q * sw, cn, (w + w) - one
         return s, c, d, e, ds, dc, dd
     s, c, d, e, ds, dc, dd = _near_one(y, chain.k_n, chain.dk_n, chain.dlog, want_dk)
     e = e + chain.e_x * x
     for q, dq, one_q, two_ip, _, e_fac, i_plus, i_minus in chain.levels:
-        inv_d = np.reciprocal(d)             # one division per level
+        inv_d = recip(d)                     # one division per level
         r = s * c * inv_d
         g = q * inv_d
         cn = (d - g) * i_minus
