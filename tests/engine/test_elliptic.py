@@ -308,7 +308,7 @@ def test_one_argument_in_floats_is_the_array_path_bit_for_bit(k):
                 assert a.shape == (1,) and np.asarray(b).shape == (1,), name
                 assert a.view(np.int64)[0] == np.asarray(b, dtype=float).view(np.int64)[0], \
                     (name, x, a, b)
-    sn, cn, dn = (float(v) for v in elliptic.jacobi(np.array([0.4]), k))
+    sn, cn, dn = (float(v[0]) for v in elliptic.jacobi(np.array([0.4]), k))
     if k <= 1.0:
         ref = [float(mp.ellipfun(f, 0.4, m=k * k)) for f in ("sn", "cn", "dn")]
     else:           # Appendix A: sn(u,k) = sn(ku,1/k)/k, cn = dn(ku,1/k), dn = cn(ku,1/k)
