@@ -176,6 +176,29 @@ def test_chart_inverse_matches_a_general_inverse():
         assert np.allclose(inv @ D, np.eye(7), atol=1e-12)
 
 
+def test_chart_round_trip_evaluates_once_and_keeps_every_bit(monkeypatch):
+    # from_chart's three pieces (base, turned, placed) and to_chart's Jacobians share one
+    # Jacobi evaluation at t = 1/2; the numbers equal those of fresh, unshared pieces
+    from freecad_elastica.engine.continuous import elastica as elastica_module
+    from freecad_elastica.engine.piecewise import chart, pieces
+
+    calls = []
+    real = elastica_module.evaluate
+    monkeypatch.setattr(elastica_module, "evaluate",
+                        lambda *a, **k: calls.append(1) or real(*a, **k))
+    for curve in three_elastica_chain():
+        mask = pieces.free_mask(curve)
+        y, _ = chart.to_chart(curve, mask)
+        calls.clear()
+        piece = chart.from_chart(curve, y)
+        y2, D2 = chart.to_chart(piece, mask)
+        assert len(calls) == 1
+        fresh = pieces.rebuild(curve, pieces.params_of(piece))   # nothing cached
+        y3, D3 = chart.to_chart(fresh, mask)
+        assert np.array_equal(y2, y3) and np.array_equal(D2, D3)
+        assert np.allclose(y2, y, rtol=0, atol=1e-12)
+
+
 def two_arcs(n):
     """n samples, even in arc length, of an arc of radius 40 (ccw) then one of radius 30 (cw),
     joined G1 at (40, 40) after arc length 20π."""
