@@ -9,6 +9,7 @@
 * ``closed_points()`` — a smooth closed, non-symmetric, non-convex loop.
 * ``stadium_points()``, ``rounded_box_points()`` — closed loops of straights
   and circular arcs (G1, curvature jumps), the stadium unevenly sampled;
+  ``track_points()`` — a stadium whose two arcs have different radii;
   ``circle_points()`` — a circle.  Their exact answers are lines and arcs
   (the k = 0 and k = ∞ members of the family).
 
@@ -106,6 +107,46 @@ def stadium_points(n=400, straight=100.0, radius=30.0, seed=5):
         else:                                   # left semicircle
             a = (si - 2 * straight - arc) / radius + 0.5 * math.pi
             pts[i] = (-half + radius * math.cos(a), radius * math.sin(a))
+    pts[-1] = pts[0]
+    return pts
+
+
+def track_points(n=400, distance=100.0, radii=(30.0, 18.0), seed=5):
+    """A closed track: arcs of two radii round centres ``distance`` apart, on their outer tangents.
+
+    Centres (∓distance/2, 0); the straights touch both circles, tilted by β with
+    sin β = (r₁ − r₂)/distance.  Counter-clockwise from the bottom straight's start:
+    bottom straight, the r₂ arc (turning π − 2β), top straight, the r₁ arc (π + 2β).
+    Sampled with a jittered perimeter parameter (``seed``) as ``stadium_points``;
+    last point = first.  Curvature jumps 0 ↔ 1/r₂ and 0 ↔ 1/r₁ at four points.
+    """
+    r1, r2 = (float(r) for r in radii)
+    a = 0.5 * float(distance)
+    beta = math.asin((r1 - r2) / (2.0 * a))
+    c1, c2 = np.array([-a, 0.0]), np.array([a, 0.0])
+    straight = math.sqrt((2.0 * a) ** 2 - (r1 - r2) ** 2)
+    a_bottom = -(0.5 * math.pi - beta)           # touching angle of the bottom straight
+    legs = (straight, r2 * (math.pi - 2.0 * beta), straight, r1 * (math.pi + 2.0 * beta))
+    per = sum(legs)
+    start = c1 + r1 * np.array([math.cos(a_bottom), math.sin(a_bottom)])
+    top2 = c2 + r2 * np.array([math.cos(-a_bottom), math.sin(-a_bottom)])
+    along = np.array([math.cos(beta), math.sin(beta)])   # bottom straight's direction
+    n = int(n)
+    rng = np.random.default_rng(seed)
+    u = np.linspace(0.0, 1.0, n)
+    u[1:-1] += rng.uniform(-0.4, 0.4, n - 2) / (n - 1)
+    pts = np.empty((n, 2))
+    for i, si in enumerate((per * u) % per):
+        if si < legs[0]:
+            pts[i] = start + si * along
+        elif si < legs[0] + legs[1]:
+            ang = a_bottom + (si - legs[0]) / r2
+            pts[i] = c2 + r2 * np.array([math.cos(ang), math.sin(ang)])
+        elif si < legs[0] + legs[1] + legs[2]:
+            pts[i] = top2 - (si - legs[0] - legs[1]) * np.array([along[0], -along[1]])
+        else:
+            ang = -a_bottom + (si - legs[0] - legs[1] - legs[2]) / r1
+            pts[i] = c1 + r1 * np.array([math.cos(ang), math.sin(ang)])
     pts[-1] = pts[0]
     return pts
 

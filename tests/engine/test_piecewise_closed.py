@@ -189,3 +189,28 @@ def test_split_loop_stops_when_splitting_does_not_help(monkeypatch):
 def refine_margins():
     from freecad_elastica.engine.piecewise.driver import MARGINS
     return MARGINS["G1"]
+
+
+def test_track_samples_lie_on_its_arcs_and_outer_tangents():
+    # the two-radii track of bench/g2_jump_bench.py, checked against its construction:
+    # every sample on one of the circles or on one of the two lines touching both
+    from freecad_elastica.engine.examples_piecewise import track_points
+
+    for seed in (0, 3):
+        pts = track_points(800, distance=100.0, radii=(30.0, 18.0), seed=seed)
+        assert np.array_equal(pts[0], pts[-1])
+        c1, c2 = np.array([-50.0, 0.0]), np.array([50.0, 0.0])
+        on_arc = np.minimum(np.abs(np.hypot(*(pts - c1).T) - 30.0),
+                            np.abs(np.hypot(*(pts - c2).T) - 18.0))
+        beta = np.arcsin(12.0 / 100.0)
+        on_line = np.full(len(pts), np.inf)
+        for sign in (1.0, -1.0):       # line n·x = r with n = (sin β, ±cos β) from each centre
+            n = np.array([np.sin(beta), sign * np.cos(beta)])
+            assert abs((c1 @ n + 30.0) - (c2 @ n + 18.0)) < 1e-12      # it touches both
+            on_line = np.minimum(on_line, np.abs(pts @ n - (c1 @ n + 30.0)))
+        assert np.all(np.minimum(on_arc, on_line) < 1e-9)
+        assert np.sum(on_arc < 1e-9) > 0.4 * len(pts) and np.sum(on_line < 1e-9) > 0.3 * len(pts)
+        # G1 and once round, counter-clockwise: chord directions turn by small steps to 2π
+        d = np.diff(pts, axis=0)
+        turn = np.diff(np.unwrap(np.arctan2(d[:, 1], d[:, 0])))
+        assert np.all(np.abs(turn) < 0.05) and abs(turn.sum() - 2 * np.pi) < 0.05
