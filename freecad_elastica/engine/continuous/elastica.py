@@ -299,6 +299,14 @@ class Elastica:
         self._last_evaluation = (self.k, s.copy(), want_dk, ev)
         return ev
 
+    def lend_evaluation(self, other):
+        """Give ``other`` this curve's last Jacobi evaluation (a curve that differs in φ,
+        x0, y0 only evaluates the same k at the same arguments; the cache compares both
+        by value, so one that differs more just evaluates afresh)."""
+        last = getattr(self, "_last_evaluation", None)
+        if last is not None and type(other) is type(self):
+            other._last_evaluation = last
+
     def remember_evaluation(self, s, ev):
         """Take ``ev`` = evaluate(s, k, True) as the evaluation at basic arguments ``s``
         (a caller that evaluated there already saves the next request its cost)."""

@@ -210,7 +210,7 @@ def climb(x, chain, want_dk=False):
     The descending or ascending formulas of the module docstring, applied
     from the bottom of the chain up; the scalar factors of each level were
     formed once by :func:`descend_chain` / :func:`ascend_chain`.  ``x`` is an
-    array, or one Python float: a single argument costs ~10x less in floats than
+    array, or one Python float: a single argument costs ~5x less in floats than
     as a one-element array (numpy's fixed cost per operation dominates).  The
     float path takes its sin, cos, tanh and exp from numpy on one-element arrays
     (not libm's, whose last bits differ, nor numpy's on 0-d inputs, which may take

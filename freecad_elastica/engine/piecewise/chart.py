@@ -48,17 +48,16 @@ def from_chart(template, y):
     x[4], x[5], x[6] = 0.0, 0.0, 0.0
     half = np.array([0.5])
     base = pc.rebuild(template, x)
-    if hasattr(base, "tangent_angle_jacobian"):
-        # one evaluation with k-derivatives at t = ½ serves the three pieces here and
-        # the Jacobians of ``to_chart`` (the same k and arguments: the same numbers)
-        base.tangent_angle_jacobian(half)
+    # one evaluation with k-derivatives at t = ½ serves the three pieces here and the
+    # Jacobians of ``to_chart`` (the same k and arguments: the same numbers)
+    base.tangent_angle_jacobian(half)
     x[4] = y[4] - float(np.asarray(base.tangent_angle(half))[0])
     turned = pc.rebuild(template, x)
-    pc.share_evaluation(base, turned)
+    base.lend_evaluation(turned)
     mid = np.asarray(turned.points(half))[0]
     x[5], x[6] = y[5] - mid[0], y[6] - mid[1]
     piece = pc.rebuild(template, x)
-    pc.share_evaluation(turned, piece)
+    turned.lend_evaluation(piece)
     return piece
 
 

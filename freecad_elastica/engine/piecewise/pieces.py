@@ -70,15 +70,6 @@ def rebuild(template, params):
     return piece
 
 
-def share_evaluation(src, dst):
-    """Let ``dst`` reuse ``src``'s last Jacobi evaluation (pieces that differ in φ, x0, y0
-    only evaluate the same k at the same arguments; the cache checks both by value, so a
-    piece that differs more just evaluates afresh)."""
-    last = getattr(src, "_last_evaluation", None)
-    if last is not None and type(src) is type(dst):
-        dst._last_evaluation = last
-
-
 def signed(piece, jac):
     """A Jacobian in ``piece``'s own parameters (last axis) → in its signed parameters."""
     return jac * MIRROR if _mirrored(piece) else jac
