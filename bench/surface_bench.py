@@ -35,6 +35,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, ".."))
 sys.path.insert(0, HERE)
 
+from fit_bench import model_eval_time  # noqa: E402
+
 from freecad_elastica.engine import Elastica, rationalize_sections  # noqa: E402
 
 WORKERS = 2
@@ -114,7 +116,7 @@ def run(name, count, samples, use_dask):
     t_serial, serial = _wall(lambda: rationalize_sections(secs, tol, **options))
     cold = [s for s, w in zip(serial.seconds, serial.warm) if not w]
     warm = [s for s, w in zip(serial.seconds, serial.warm) if w]
-    row = {"family": name, "sections": count, "pieces": serial.pieces,
+    row = {"family": name, "sections": count, "samples": samples, "pieces": serial.pieces,
            "converged": serial.converged, "max_distance": serial.max_distance, "tol": tol,
            "cold": float(np.median(cold)) if cold else float("nan"), "n_cold": len(cold),
            "warm": float(np.median(warm)) if warm else float("nan"), "n_warm": len(warm),
@@ -161,6 +163,13 @@ def markdown(rows):
                       r["n_warm"], r["cold"] / r["warm"], r["serial"], r["pool"],
                       r["serial"] / r["pool"], r["pool_same"], dask_cell,
                       r["max_join_move"]))
+    out.append("")
+    for r in rows:  # the unit: a fresh Elastica and its .points(t) at the section's samples
+        unit = model_eval_time(r["samples"])
+        out.append("- %s, %d sections: CPU per section cold %.0f, warm %.0f model evaluations "
+                   "(%.3f ms each at %d samples, timed in this run)"
+                   % (r["family"], r["sections"], r["cold"] / unit, r["warm"] / unit,
+                      unit * 1e3, r["samples"]))
     for r in rows:
         if "recovery" in r:
             out.append("\n- exact, %d sections: largest distance of a fitted piece from its true "
